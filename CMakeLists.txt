@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(motron-sim VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(MOTRON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MOTRON_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MOTRON_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MOTRON_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(MOTRON_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(MOTRON_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where the shared research data lives (never committed). Tests that need it skip when absent.
+set(MOTRON_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Path to the shared mocap data")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED)
+
+# Debian's MuJoCo config names a qhull include directory that exists only with libqhull-dev;
+# setup.sh installs it, so a missing path here means setup was skipped.
+find_package(mujoco REQUIRED)
+find_package(assimp REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(forecasting)
+add_subdirectory(sim)
+add_subdirectory(cli)
+
+if(MOTRON_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(MOTRON_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

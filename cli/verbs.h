@@ -1,0 +1,12 @@
+// Each verb lives in its own file and adds one CLI11 subcommand. A verb's callback does the
+// work and throws motron::Error on bad input; main() turns that into a message and exit code 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace motron::cli {
+
+// Registration functions, one per verb file.
+void add_version_verb(CLI::App& app);
+
+}  // namespace motron::cli

@@ -1,0 +1,8 @@
+# The MuJoCo-free core: SO(3) maths, skeleton, clip, kinematics, the forecaster and its metrics.
+# Eigen and the standard library only, so it can be embedded on a robot.
+add_library(motron_forecasting
+  src/skeleton.cc
+  src/clip.cc
+)
+target_include_directories(motron_forecasting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(motron_forecasting PUBLIC Eigen3::Eigen)

@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# motron_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest binary, discovered by CTest.
+function(motron_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}"
+    MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+motron_add_test(test_forecasting_core
+  SOURCES forecasting/test_quat.cc forecasting/test_skeleton.cc
+  LIBS motron_forecasting)

@@ -1,0 +1,52 @@
+// Configuration of a Motron model (spec sections 3, 6, 12, 13.9). Plain data, no parsing here:
+// YAML files are read by cli/config_yaml (yaml-cpp stays out of the embeddable core).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace motron {
+
+struct ModelConfig {
+  // Skeleton: "h36m" (joint 0 static, spec 7.1), "h36m-dynamic-root" (spec 13.9), or a path to a
+  // BVH/.mclip file whose hierarchy is used.
+  std::string skeleton = "h36m";
+  double fps = 25.0;        // model frame rate (Hz)
+  int history = 50;         // H, history frames (>= 2)
+  int horizon = 25;         // T_max, prediction steps
+  int latent = 5;           // Z, number of modes
+  int encoder_hidden = 96;  // E
+  int bottleneck = 96;      // Bt
+  int decoder_hidden = 96;  // Hd
+  int output_size = 128;    // O
+  bool position = false;    // root-position branch (spec 13)
+  // Velocity factor c of spec 13.1/13.9: the model's frame rate unless set explicitly (> 0).
+  double velocity_factor = 0.0;
+  double effective_velocity_factor() const { return velocity_factor > 0 ? velocity_factor : fps; }
+};
+
+struct TrainConfig {
+  // Data: folders and/or files; H3.6M subject folders (S1, ...) or Bandai BVH folders.
+  std::vector<std::string> train_data;
+  std::vector<std::string> val_data;
+  int batch_size = 32;
+  long iterations = 10000;
+  double learning_rate = 1e-3;
+  double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
+  double weight_decay = 0.01;
+  bool amsgrad = true;
+  double loss_scale = 1e-3;     // applied before clipping (spec 4.4)
+  double clip_norm = 1.0;
+  long curriculum_iterations = 0;
+  bool mirror = true;           // mirrored copies as extra data (spec 6.5)
+  bool yaw_augment = false;     // random rotation about the vertical (spec 13.9.4)
+  double node_dropout = 0.0;    // probability per (batch element, node) (spec 12.4)
+  unsigned long long seed = 52345;
+  int threads = 2;
+  long checkpoint_every = 1000;
+  long validate_every = 500;
+  int val_batches = 8;
+  std::string out_dir = "runs/default";
+};
+
+}  // namespace motron

@@ -15,3 +15,7 @@ endfunction()
 motron_add_test(test_forecasting_core
   SOURCES forecasting/test_quat.cc forecasting/test_skeleton.cc
   LIBS motron_forecasting)
+
+motron_add_test(test_training_adamw
+  SOURCES training/test_adamw.cc
+  LIBS motron_forecasting)

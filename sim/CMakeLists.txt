@@ -1,6 +1,8 @@
 # Importers, MJCF generation, MuJoCo replay, occlusion and robots. Depends on MuJoCo.
 add_library(motron_sim
   src/mujoco_util.cc
+  src/mjcf_humanoid.cc
+  src/replay.cc
 )
 target_include_directories(motron_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_sim PUBLIC motron_forecasting mujoco::mujoco

@@ -19,3 +19,11 @@ motron_add_test(test_forecasting_core
 motron_add_test(test_training_adamw
   SOURCES training/test_adamw.cc
   LIBS motron_forecasting)
+
+motron_add_test(test_training_checkpoint
+  SOURCES training/test_checkpoint.cc
+  LIBS motron_forecasting)
+
+motron_add_test(test_sim_humanoid
+  SOURCES sim/test_mjcf_humanoid.cc sim/test_replay.cc
+  LIBS motron_sim)

@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "../test_util.h"
+#include "motron/error.h"
+#include "motron/sim/mjcf_humanoid.h"
+#include "motron/sim/mujoco_util.h"
+
+namespace motron::sim {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(HumanoidLayout, H36mNamesAreUniqueAndJointsCoverEverythingThatMoves) {
+  const Skeleton s = h36m_skeleton();
+  const HumanoidLayout layout = humanoid_layout(s);
+  ASSERT_EQ(layout.names.size(), 32u);
+  EXPECT_EQ(layout.names[0], "Hips");
+  EXPECT_EQ(layout.names[5], "Site_5");
+  EXPECT_EQ(layout.names[31], "Site_31");
+  EXPECT_EQ(layout.names[20], "LeftHandThumb");
+  EXPECT_EQ(std::set<std::string>(layout.names.begin(), layout.names.end()).size(), 32u);
+  for (int j : s.dynamic_joints()) EXPECT_TRUE(layout.has_joint[j]) << s.joints[j];
+  EXPECT_TRUE(layout.has_joint[0]);
+  EXPECT_TRUE(layout.has_joint[20]);   // LeftHandThumb: static, but moves its Site
+  EXPECT_TRUE(layout.has_joint[28]);   // RightHandThumb
+  EXPECT_FALSE(layout.has_joint[22]);  // LeftWristEnd: its Site is at zero offset
+  EXPECT_FALSE(layout.has_joint[5]);   // end sites never move anything
+  int joints = 0;
+  for (bool b : layout.has_joint) joints += b;
+  EXPECT_EQ(s.dynamic_joints().size(), 20u);
+  EXPECT_EQ(joints, 1 + 20 + 2);  // free root, 20 dynamic, 2 thumbs
+  EXPECT_EQ(humanoid_layout(s, "h1/").names[5], "h1/Site_5");
+}
+
+TEST(HumanoidMjcf, H36mModelCompilesWithPlausibleMassAndRenderSize) {
+  const Skeleton s = h36m_skeleton();
+  ModelPtr m = load_model_string(humanoid_mjcf(s), "h36m humanoid");
+  EXPECT_EQ(m->nbody, 33);  // world + one per joint
+  EXPECT_EQ(m->njnt, 23);
+  EXPECT_EQ(m->nq, 7 + 4 * 22);
+  EXPECT_EQ(m->nv, 6 + 3 * 22);
+  EXPECT_EQ(m->nsite, 32);
+  EXPECT_EQ(m->vis.global.offwidth, 1280);
+  EXPECT_EQ(m->vis.global.offheight, 720);
+  EXPECT_EQ(mj_name2id(m.get(), mjOBJ_GEOM, "floor") >= 0, true);
+  const double mass = mj_getTotalmass(m.get());
+  EXPECT_GT(mass, 50.0);
+  EXPECT_LT(mass, 80.0);
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_dofnum[b] > 0) {
+      EXPECT_GT(m->body_mass[b], 0.0) << mj_id2name(m.get(), mjOBJ_BODY, b);
+    }
+  }
+  // The default pose stands on the floor: no joint below z = 0, the lowest at z = 0.
+  DataPtr d(mj_makeData(m.get()));
+  mj_forward(m.get(), d.get());
+  double zmin = 1e9;
+  for (int b = 1; b < m->nbody; ++b) zmin = std::min(zmin, d->xpos[3 * b + 2]);
+  EXPECT_NEAR(zmin, 0.0, 1e-9);
+}
+
+TEST(HumanoidMjcf, OutputIsDeterministicAndPrefixable) {
+  const Skeleton s = h36m_skeleton();
+  EXPECT_EQ(humanoid_mjcf(s), humanoid_mjcf(s));
+  HumanoidOptions opt;
+  opt.prefix = "h1/";
+  opt.scene = false;
+  const std::string xml = humanoid_mjcf(s, opt);
+  EXPECT_EQ(xml.find("floor"), std::string::npos);
+  ModelPtr m = load_model_string(xml, "prefixed humanoid");
+  EXPECT_GE(mj_name2id(m.get(), mjOBJ_BODY, "h1/Site_5"), 0);
+  EXPECT_GE(mj_name2id(m.get(), mjOBJ_JOINT, "h1/Hips"), 0);
+  EXPECT_LT(mj_name2id(m.get(), mjOBJ_BODY, "Hips"), 0);
+}
+
+TEST(HumanoidMjcf, WritesAtomically) {
+  const std::string dir = test::scratch_dir("humanoid_write");
+  const std::string path = dir + "/h36m.xml";
+  write_humanoid_mjcf(h36m_skeleton(), path);
+  EXPECT_EQ(read_file(path), humanoid_mjcf(h36m_skeleton()));
+  EXPECT_THROW(write_humanoid_mjcf(h36m_skeleton(), dir + "/no/such/dir/h.xml"), Error);
+}
+
+TEST(HumanoidMjcf, RejectsInvalidSkeleton) {
+  Skeleton s = h36m_skeleton();
+  s.parents[3] = 7;  // parent after child
+  EXPECT_THROW(humanoid_mjcf(s), Error);
+}
+
+// The committed models are exactly what the generator produces today.
+TEST(HumanoidModels, CommittedH36mModelIsUpToDate) {
+  const std::string path = test::source_path("humanoid_models/h36m.xml");
+  EXPECT_TRUE(read_file(path) == humanoid_mjcf(h36m_skeleton()))
+      << path << " is stale; regenerate with: build/motron-sim humanoid h36m --out " << path;
+}
+
+}  // namespace
+}  // namespace motron::sim

@@ -4,6 +4,8 @@ add_library(motron_forecasting
   src/skeleton.cc
   src/clip.cc
   src/adamw.cc
+  src/config_fields.cc
+  src/checkpoint.cc
 )
 target_include_directories(motron_forecasting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_forecasting PUBLIC Eigen3::Eigen)

@@ -46,6 +46,7 @@ struct TrainConfig {
   long checkpoint_every = 1000;
   long validate_every = 500;
   int val_batches = 8;
+  long log_every = 10;          // iterations between progress lines
   std::string out_dir = "runs/default";
 };
 

@@ -1,0 +1,126 @@
+#include "motron/model/config_fields.h"
+
+#include <sstream>
+
+namespace motron {
+
+std::vector<ConfigField> model_config_fields(ModelConfig& c) {
+  using F = ConfigField;
+  return {
+      {"skeleton", F::kString, &c.skeleton, true,
+       "h36m, h36m-dynamic-root, or a BVH/.mclip file whose hierarchy is used"},
+      {"fps", F::kDouble, &c.fps, true, "model frame rate (Hz)"},
+      {"history", F::kInt, &c.history, true, "H, history frames (>= 2)"},
+      {"horizon", F::kInt, &c.horizon, true, "T_max, prediction steps"},
+      {"latent", F::kInt, &c.latent, false, "Z, number of modes"},
+      {"encoder_hidden", F::kInt, &c.encoder_hidden, false, "E"},
+      {"bottleneck", F::kInt, &c.bottleneck, false, "Bt"},
+      {"decoder_hidden", F::kInt, &c.decoder_hidden, false, "Hd"},
+      {"output_size", F::kInt, &c.output_size, false, "O"},
+      {"position", F::kBool, &c.position, false, "root-position branch (spec 13)"},
+      {"velocity_factor", F::kDouble, &c.velocity_factor, false,
+       "c of spec 13.1; 0 = the model's frame rate"},
+  };
+}
+
+std::vector<ConfigField> train_config_fields(TrainConfig& c) {
+  using F = ConfigField;
+  return {
+      {"train_data", F::kStringList, &c.train_data, true,
+       "folders/files: H3.6M subject folders or BVH folders"},
+      {"val_data", F::kStringList, &c.val_data, false, "validation folders/files"},
+      {"batch_size", F::kInt, &c.batch_size, false, "B"},
+      {"iterations", F::kLong, &c.iterations, false, "training iterations"},
+      {"learning_rate", F::kDouble, &c.learning_rate, false, "AdamW lr"},
+      {"beta1", F::kDouble, &c.beta1, false, "AdamW beta1"},
+      {"beta2", F::kDouble, &c.beta2, false, "AdamW beta2"},
+      {"eps", F::kDouble, &c.eps, false, "AdamW eps"},
+      {"weight_decay", F::kDouble, &c.weight_decay, false, "decoupled weight decay"},
+      {"amsgrad", F::kBool, &c.amsgrad, false, "AdamW amsgrad"},
+      {"loss_scale", F::kDouble, &c.loss_scale, false, "loss factor before clipping (1e-3)"},
+      {"clip_norm", F::kDouble, &c.clip_norm, false, "global gradient-norm limit"},
+      {"curriculum_iterations", F::kLong, &c.curriculum_iterations, false,
+       "cosine horizon curriculum length (spec 6.2); 0 = off"},
+      {"mirror", F::kBool, &c.mirror, false, "mirrored copies as extra data (spec 6.5)"},
+      {"yaw_augment", F::kBool, &c.yaw_augment, false,
+       "random rotation about the vertical per window (spec 13.9.4)"},
+      {"node_dropout", F::kDouble, &c.node_dropout, false,
+       "occlusion probability per (batch element, node) (spec 12.4)"},
+      {"seed", F::kUInt64, &c.seed, false, "seed of the training RNG"},
+      {"threads", F::kInt, &c.threads, false, "worker threads per batch"},
+      {"checkpoint_every", F::kLong, &c.checkpoint_every, false, "iterations between checkpoints"},
+      {"validate_every", F::kLong, &c.validate_every, false, "iterations between validations"},
+      {"val_batches", F::kInt, &c.val_batches, false, "fixed validation batches"},
+      {"log_every", F::kLong, &c.log_every, false, "iterations between progress lines"},
+      {"out_dir", F::kString, &c.out_dir, false, "output folder (relative to the config file)"},
+  };
+}
+
+std::string config_field_text(const ConfigField& f) {
+  std::ostringstream os;
+  os.precision(10);
+  switch (f.kind) {
+    case ConfigField::kDouble:
+      os << *static_cast<const double*>(f.ptr);
+      break;
+    case ConfigField::kInt:
+      os << *static_cast<const int*>(f.ptr);
+      break;
+    case ConfigField::kLong:
+      os << *static_cast<const long*>(f.ptr);
+      break;
+    case ConfigField::kUInt64:
+      os << *static_cast<const unsigned long long*>(f.ptr);
+      break;
+    case ConfigField::kBool:
+      os << (*static_cast<const bool*>(f.ptr) ? "true" : "false");
+      break;
+    case ConfigField::kString:
+      os << *static_cast<const std::string*>(f.ptr);
+      break;
+    case ConfigField::kStringList: {
+      const auto& v = *static_cast<const std::vector<std::string>*>(f.ptr);
+      os << "[";
+      for (size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
+      os << "]";
+      break;
+    }
+  }
+  return os.str();
+}
+
+std::vector<ConfigProblem> check_config(const ModelConfig& m, const TrainConfig& t) {
+  std::vector<ConfigProblem> p;
+  auto model = [&p](const char* f, const std::string& msg) { p.push_back({"model", f, msg}); };
+  auto train = [&p](const char* f, const std::string& msg) { p.push_back({"train", f, msg}); };
+  if (m.skeleton.empty()) model("skeleton", "must not be empty");
+  if (!(m.fps > 0)) model("fps", "must be > 0");
+  if (m.history < 2) model("history", "must be >= 2 (the decoder starts from frame H-2)");
+  if (m.horizon < 1) model("horizon", "must be >= 1");
+  if (m.latent < 1) model("latent", "must be >= 1");
+  if (m.encoder_hidden < 1) model("encoder_hidden", "must be >= 1");
+  if (m.bottleneck < 1) model("bottleneck", "must be >= 1");
+  if (m.decoder_hidden < 1) model("decoder_hidden", "must be >= 1");
+  if (m.output_size < 1) model("output_size", "must be >= 1");
+  if (m.velocity_factor < 0) model("velocity_factor", "must be >= 0 (0 = frame rate)");
+
+  if (t.batch_size < 1) train("batch_size", "must be >= 1");
+  if (t.iterations < 0) train("iterations", "must be >= 0");
+  if (!(t.learning_rate >= 0)) train("learning_rate", "must be >= 0");
+  if (!(t.beta1 >= 0 && t.beta1 < 1)) train("beta1", "must be in [0, 1)");
+  if (!(t.beta2 >= 0 && t.beta2 < 1)) train("beta2", "must be in [0, 1)");
+  if (!(t.eps > 0)) train("eps", "must be > 0");
+  if (!(t.weight_decay >= 0)) train("weight_decay", "must be >= 0");
+  if (!(t.loss_scale > 0)) train("loss_scale", "must be > 0");
+  if (!(t.clip_norm > 0)) train("clip_norm", "must be > 0");
+  if (t.curriculum_iterations < 0) train("curriculum_iterations", "must be >= 0");
+  if (!(t.node_dropout >= 0 && t.node_dropout <= 1)) train("node_dropout", "must be in [0, 1]");
+  if (t.threads < 1 || t.threads > 256) train("threads", "must be in [1, 256]");
+  if (t.checkpoint_every < 1) train("checkpoint_every", "must be >= 1");
+  if (t.validate_every < 1) train("validate_every", "must be >= 1");
+  if (t.val_batches < 0) train("val_batches", "must be >= 0");
+  if (t.log_every < 1) train("log_every", "must be >= 1");
+  return p;
+}
+
+}  // namespace motron

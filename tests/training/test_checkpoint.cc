@@ -1,0 +1,206 @@
+// Checkpoint round trip and every loader failure (truncated, corrupted, version, magic, skeleton).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "../test_util.h"
+#include "motron/error.h"
+#include "motron/model/checkpoint.h"
+
+namespace motron {
+namespace {
+
+Checkpoint sample_checkpoint() {
+  Checkpoint c;
+  c.model.history = 7;
+  c.model.horizon = 3;
+  c.model.fps = 12.5;
+  c.model.position = true;
+  c.model.skeleton = "h36m-dynamic-root";
+  c.train.train_data = {"a/S1", "b/S7"};
+  c.train.seed = 0xFFFFFFFFFFFFull;
+  c.train.batch_size = 5;
+  c.skeleton = h36m_skeleton(true);
+  c.params.push_back({"enc0.W", {2, 3, 4}, {}});
+  c.params.push_back({"enc0.G", {3, 3}, {}});
+  float x = -1.0f;
+  for (TensorBlock& b : c.params) {
+    int64_t n = 1;
+    for (int64_t d : b.shape) n *= d;
+    for (int64_t i = 0; i < n; ++i) b.data.push_back(x += 0.0137f);
+  }
+  c.params[0].data[5] = std::numeric_limits<float>::denorm_min();  // bits survive exactly
+  c.has_training_state = true;
+  const size_t n = static_cast<size_t>(c.num_parameters());
+  c.training.iteration = 123;
+  c.training.epoch = 2;
+  c.training.cursor = 17;
+  c.training.num_windows = 999;
+  c.training.best_val_loss = std::numeric_limits<double>::quiet_NaN();
+  c.training.best_iteration = -1;
+  c.training.elapsed_seconds = 4.5;
+  c.training.optimizer.step = 123;
+  c.training.optimizer.m.assign(n, 0.25f);
+  c.training.optimizer.v.assign(n, 1e-7f);
+  c.training.optimizer.v_max.assign(n, 2e-7f);
+  c.training.rng_state = "1 2 3 4 rng text";
+  return c;
+}
+
+std::vector<uint8_t> read_bytes(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+}
+
+void write_bytes(const std::string& p, const std::vector<uint8_t>& b) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+std::string load_error(const std::string& p) {
+  try {
+    load_checkpoint(p);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Checkpoint, Crc32MatchesTheStandardCheckValue) {
+  EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
+  EXPECT_EQ(crc32("", 0), 0u);
+  EXPECT_EQ(crc32("56789", 5, crc32("1234", 4)), 0xCBF43926u);  // chaining
+}
+
+TEST(Checkpoint, RoundTripIsExact) {
+  const std::string dir = test::scratch_dir("checkpoint_roundtrip");
+  const std::string p = dir + "/c.bin";
+  const Checkpoint c = sample_checkpoint();
+  save_checkpoint(p, c);
+  EXPECT_FALSE(std::filesystem::exists(p + ".tmp"));  // temp file renamed away
+  const Checkpoint d = load_checkpoint(p);
+  EXPECT_EQ(d.model.history, 7);
+  EXPECT_EQ(d.model.horizon, 3);
+  EXPECT_EQ(d.model.fps, 12.5);
+  EXPECT_TRUE(d.model.position);
+  EXPECT_EQ(d.model.skeleton, "h36m-dynamic-root");
+  EXPECT_EQ(d.train.train_data, c.train.train_data);
+  EXPECT_EQ(d.train.seed, 0xFFFFFFFFFFFFull);
+  EXPECT_EQ(d.train.batch_size, 5);
+  EXPECT_EQ(d.skeleton.signature(), c.skeleton.signature());
+  EXPECT_EQ(d.skeleton.joints, c.skeleton.joints);
+  EXPECT_EQ(d.skeleton.mirror, c.skeleton.mirror);
+  EXPECT_EQ(d.skeleton.is_static, c.skeleton.is_static);
+  for (int j = 0; j < c.skeleton.num_joints(); ++j)
+    EXPECT_EQ(d.skeleton.offsets[j], c.skeleton.offsets[j]);
+  ASSERT_EQ(d.params.size(), 2u);
+  EXPECT_EQ(d.params[0].name, "enc0.W");
+  EXPECT_EQ(d.params[0].shape, (std::vector<int64_t>{2, 3, 4}));
+  EXPECT_EQ(d.num_parameters(), 24 + 9);
+  for (size_t b = 0; b < 2; ++b)
+    EXPECT_EQ(
+        std::memcmp(d.params[b].data.data(), c.params[b].data.data(), 4 * c.params[b].data.size()),
+        0);
+  ASSERT_NE(d.find("enc0.G"), nullptr);
+  EXPECT_EQ(d.find("nope"), nullptr);
+  ASSERT_TRUE(d.has_training_state);
+  EXPECT_EQ(d.training.iteration, 123);
+  EXPECT_EQ(d.training.epoch, 2);
+  EXPECT_EQ(d.training.cursor, 17);
+  EXPECT_EQ(d.training.num_windows, 999);
+  EXPECT_TRUE(std::isnan(d.training.best_val_loss));
+  EXPECT_EQ(d.training.optimizer.step, 123);
+  EXPECT_EQ(d.training.optimizer.m, c.training.optimizer.m);
+  EXPECT_EQ(d.training.optimizer.v, c.training.optimizer.v);
+  EXPECT_EQ(d.training.optimizer.v_max, c.training.optimizer.v_max);
+  EXPECT_EQ(d.training.rng_state, c.training.rng_state);
+  // Saving what was loaded reproduces the file byte for byte.
+  save_checkpoint(dir + "/d.bin", d);
+  EXPECT_EQ(read_bytes(p), read_bytes(dir + "/d.bin"));
+}
+
+TEST(Checkpoint, InferenceOnlyCheckpointHasNoTrainingState) {
+  const std::string p = test::scratch_dir("checkpoint_infer") + "/c.bin";
+  Checkpoint c = sample_checkpoint();
+  c.has_training_state = false;
+  save_checkpoint(p, c);
+  const Checkpoint d = load_checkpoint(p);
+  EXPECT_FALSE(d.has_training_state);
+  EXPECT_EQ(d.num_parameters(), 33);
+}
+
+TEST(Checkpoint, TruncatedFileIsReported) {
+  const std::string dir = test::scratch_dir("checkpoint_trunc");
+  const std::string p = dir + "/c.bin";
+  save_checkpoint(p, sample_checkpoint());
+  std::vector<uint8_t> b = read_bytes(p);
+  for (size_t keep : {b.size() - 1, b.size() / 2, size_t(20), size_t(0)}) {
+    write_bytes(p, std::vector<uint8_t>(b.begin(), b.begin() + keep));
+    const std::string e = load_error(p);
+    EXPECT_NE(e.find(p), std::string::npos) << e;
+    EXPECT_NE(e.find("truncated"), std::string::npos) << keep << ": " << e;
+  }
+}
+
+TEST(Checkpoint, CorruptedByteFailsTheChecksum) {
+  const std::string p = test::scratch_dir("checkpoint_crc") + "/c.bin";
+  save_checkpoint(p, sample_checkpoint());
+  std::vector<uint8_t> b = read_bytes(p);
+  b[b.size() / 2] ^= 0x10;
+  write_bytes(p, b);
+  const std::string e = load_error(p);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("corrupted"), std::string::npos) << e;
+  EXPECT_NE(e.find("CRC-32"), std::string::npos) << e;
+  // Extra bytes after the end are corruption too.
+  save_checkpoint(p, sample_checkpoint());
+  b = read_bytes(p);
+  b.push_back(0);
+  write_bytes(p, b);
+  EXPECT_NE(load_error(p).find("corrupted"), std::string::npos);
+}
+
+TEST(Checkpoint, OtherVersionAndOtherMagicAreRefused) {
+  const std::string p = test::scratch_dir("checkpoint_version") + "/c.bin";
+  save_checkpoint(p, sample_checkpoint());
+  std::vector<uint8_t> b = read_bytes(p);
+  std::vector<uint8_t> v2 = b;
+  v2[8] = 2;  // version field, little-endian
+  write_bytes(p, v2);
+  std::string e = load_error(p);
+  EXPECT_NE(e.find("version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  std::vector<uint8_t> m = b;
+  m[0] = 'X';
+  write_bytes(p, m);
+  e = load_error(p);
+  EXPECT_NE(e.find("not a motron checkpoint"), std::string::npos) << e;
+  write_bytes(p, {'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd', '\n'});
+  EXPECT_NE(load_error(p).find("not a motron checkpoint"), std::string::npos);
+  EXPECT_NE(load_error(p + ".missing").find("cannot open"), std::string::npos);
+}
+
+TEST(Checkpoint, WrongSkeletonIsRefused) {
+  const std::string p = test::scratch_dir("checkpoint_skel") + "/c.bin";
+  save_checkpoint(p, sample_checkpoint());
+  const Checkpoint d = load_checkpoint(p);
+  EXPECT_NO_THROW(require_skeleton(d, h36m_skeleton(true), p));
+  try {
+    require_skeleton(d, h36m_skeleton(false), p);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(p), std::string::npos) << msg;
+    EXPECT_NE(msg.find("wrong skeleton"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("21 dynamic"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("20 dynamic"), std::string::npos) << msg;
+  }
+}
+
+}  // namespace
+}  // namespace motron

@@ -3,6 +3,7 @@
 add_library(motron_forecasting
   src/skeleton.cc
   src/clip.cc
+  src/mixture_loss.cc
   src/adamw.cc
   src/config_fields.cc
   src/checkpoint.cc

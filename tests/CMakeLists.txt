@@ -27,3 +27,7 @@ motron_add_test(test_training_checkpoint
 motron_add_test(test_sim_humanoid
   SOURCES sim/test_mjcf_humanoid.cc sim/test_replay.cc
   LIBS motron_sim)
+
+motron_add_test(test_mixture_loss
+  SOURCES forecasting/test_mixture_loss.cc
+  LIBS motron_forecasting)

@@ -14,7 +14,7 @@
 //   float L = mixture_loss(v, y, ws);            // forward only
 #pragma once
 
-#include <vector>
+#include <memory>
 
 namespace motron {
 
@@ -39,9 +39,9 @@ struct MixtureView {
   const S* w = nullptr;
 
   // Root position branch (spec 13, decisions 13.9). All null when absent.
-  const S* p0 = nullptr;  // [B][3], p_{H-1}
-  const S* m = nullptr;   // [B][T][Z][3], per-frame displacement means (already divided by f)
-  const S* wp = nullptr;  // [B][T][Z][6], raw: sigma^p = exp(wp[0:3]) / f, rho as for dq
+  const S* p0 = nullptr;     // [B][3], p_{H-1}
+  const S* m = nullptr;      // [B][T][Z][3], per-frame displacement means (already divided by f)
+  const S* wp = nullptr;     // [B][T][Z][6], raw: sigma^p = exp(wp[0:3]) / f, rho as for dq
   S velocity_factor = S(1);  // f (decision 13.9.2/13.9.8)
 
   bool has_position() const { return p0 != nullptr; }
@@ -71,12 +71,25 @@ struct MixtureLogLik {
   S* p = nullptr;  // [B][T]:    log p_p(y^p_{b,t}) of the per-t position mixture (spec 13.4)
 };
 
-// Scratch memory, grown on first use and reused afterwards. One per thread.
+template <typename S>
+struct MixtureLossScratch;  // defined in mixture_loss.cc
+
+// Scratch memory, grown on first use and reused afterwards (no allocation per call once the
+// shapes stop growing). One per thread; not shared between concurrent calls.
 template <typename S>
 class MixtureLossWorkspace {
  public:
-  std::vector<S> buf;  // implementation detail; layout private to mixture_loss.cc
+  MixtureLossWorkspace();
+  ~MixtureLossWorkspace();
+  MixtureLossWorkspace(MixtureLossWorkspace&&) noexcept;
+  MixtureLossWorkspace& operator=(MixtureLossWorkspace&&) noexcept;
+  MixtureLossScratch<S>& scratch() { return *impl_; }
+
+ private:
+  std::unique_ptr<MixtureLossScratch<S>> impl_;
 };
+extern template class MixtureLossWorkspace<float>;
+extern template class MixtureLossWorkspace<double>;
 
 // L = -(1/D) sum_b sum_t (1/(N+P)) [ sum_n log p_q(y_btn) + P log p_p(y^p_bt) ], P = 1 with the
 // position branch else 0, D = batch_divisor if > 0 else B. The 1e-3 scale is applied by the

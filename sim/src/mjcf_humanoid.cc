@@ -193,8 +193,11 @@ HumanoidLayout humanoid_layout(const Skeleton& s, const std::string& prefix) {
       throw Error("skeleton '" + s.name + "': joints " + std::to_string(seen[out.names[j]]) +
                   " and " + std::to_string(j) + " both map to MJCF name '" + out.names[j] + "'");
 
+  // Dynamic joints always get one, even as leaves (Bandai's Head, Hand_*, Toes_* once their
+  // zero-offset end sites are dropped), so that every forecast joint's orientation is replayed.
   out.has_joint.assign(J, false);
   out.has_joint[0] = true;
+  for (int j = 1; j < J; ++j) out.has_joint[j] = !s.is_static[j];
   for (int j = J - 1; j >= 1; --j) {
     const int p = s.parents[j];
     if (p > 0 && (out.has_joint[j] || s.offsets[j].norm() > kMovingOffset)) out.has_joint[p] = true;

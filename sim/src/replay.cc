@@ -1,9 +1,11 @@
 #include "motron/sim/replay.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "motron/error.h"
+#include "motron/kinematics.h"
 #include "motron/sim/mjcf_humanoid.h"
 
 namespace motron::sim {
@@ -91,6 +93,22 @@ double HumanoidReplay::offset_mismatch() const {
       worst = std::max(worst, 1.0);
   }
   return worst;
+}
+
+ReplayStats replay_clip(const HumanoidReplay& replay, const Clip& clip, mjData* d) {
+  using Clock = std::chrono::steady_clock;
+  ReplayStats stats;
+  Clock::duration busy{};
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    const Clock::time_point t0 = Clock::now();
+    replay.apply(clip, f, d);
+    busy += Clock::now() - t0;
+    stats.max_deviation =
+        std::max(stats.max_deviation, replay.max_deviation(d, clip_frame_positions(clip, f)));
+    ++stats.frames;
+  }
+  stats.seconds = std::chrono::duration<double>(busy).count();
+  return stats;
 }
 
 }  // namespace motron::sim

@@ -16,7 +16,10 @@ namespace {
 
 // Replays every frame and returns the largest distance between MuJoCo's world joint positions
 // (body origins and sites) and the skeleton's own forward kinematics.
-double max_replay_error(const Clip& clip, const std::string& prefix = "") {
+double max_replay_error(const Clip& clip, const std::string& prefix = "",
+                        double* worst_rotation_out = nullptr) {
+  double unused = 0.0;
+  double* worst_rotation = worst_rotation_out ? worst_rotation_out : &unused;
   HumanoidOptions opt;
   opt.prefix = prefix;
   ModelPtr m = load_model_string(humanoid_mjcf(clip.skeleton, opt), clip.source);
@@ -28,9 +31,19 @@ double max_replay_error(const Clip& clip, const std::string& prefix = "") {
     replay.apply(clip, f, d.get());
     const std::vector<Vec3d> fk = clip_frame_positions(clip, f);
     worst = std::max(worst, replay.max_deviation(d.get(), fk));
+    std::vector<Vec3d> pos(clip.num_joints());
+    std::vector<Quatd> rot(clip.num_joints());
+    forward_kinematics<double>(clip.skeleton, &clip.rotation(f, 0), clip.root_translation[f], true,
+                               pos.data(), rot.data());
     for (int j = 0; j < clip.num_joints(); ++j) {
       const mjtNum* s = d->site_xpos + 3 * replay.site_id(j);
       worst = std::max(worst, (Vec3d(s[0], s[1], s[2]) - fk[j]).norm());
+      // Orientation of every driven joint (quaternion distance, sign-invariant).
+      if (replay.qpos_address(j) >= 0) {
+        const mjtNum* q = d->xquat + 4 * replay.body_id(j);
+        const double dot = std::abs(Quatd(q[0], q[1], q[2], q[3]).dot(rot[j]));
+        *worst_rotation = std::max(*worst_rotation, 1.0 - dot);
+      }
     }
   }
   return worst;
@@ -54,13 +67,17 @@ Skeleton random_skeleton(int joints, unsigned seed) {
 
 TEST(Replay, SyntheticH36mClipMatchesForwardKinematics) {
   const Clip clip = test::random_clip(h36m_skeleton(), 200, 7);
-  EXPECT_LT(max_replay_error(clip), 1e-5);
+  double worst_rotation = 0.0;
+  EXPECT_LT(max_replay_error(clip, "", &worst_rotation), 1e-5);
+  EXPECT_LT(worst_rotation, 1e-10);
 }
 
 TEST(Replay, RandomSkeletonWithPrefixMatchesForwardKinematics) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const Clip clip = test::random_clip(random_skeleton(25, seed), 50, seed);
-    EXPECT_LT(max_replay_error(clip, "p/"), 1e-5) << "seed " << seed;
+    double worst_rotation = 0.0;
+    EXPECT_LT(max_replay_error(clip, "p/", &worst_rotation), 1e-5) << "seed " << seed;
+    EXPECT_LT(worst_rotation, 1e-10) << "seed " << seed;
   }
 }
 

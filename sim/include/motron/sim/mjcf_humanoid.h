@@ -3,7 +3,9 @@
 // One body per skeleton joint, body frame = the joint's own frame, positioned at the joint's rest
 // offset with identity rest orientation. The root has a free joint, every non-root joint whose
 // rotation moves something (a descendant at non-zero offset) a ball joint, so that setting
-// qpos from a clip frame reproduces the skeleton's forward kinematics exactly (see replay.h).
+// qpos from a clip frame reproduces the skeleton's forward kinematics exactly (see replay.h);
+// dynamic joints get a ball joint even when they move nothing (a leaf), so that the orientation
+// of every forecast joint is replayed too.
 // Geometry: density-based capsules from each joint to its children, a sphere for the head and a
 // small sphere on bodies that have a joint but no capsule (MuJoCo rejects massless moving
 // bodies). Output is deterministic (fixed number formatting), so a regenerated file compares
@@ -31,7 +33,7 @@ struct HumanoidOptions {
 // What the generator decided per skeleton joint; used by the replay binding and the tests.
 struct HumanoidLayout {
   std::vector<std::string> names;  // MJCF name of the body, site and joint of each skeleton joint
-  std::vector<bool> has_joint;     // free joint for the root, ball joint for moving joints
+  std::vector<bool> has_joint;     // free joint for the root, ball joint for moving/dynamic ones
 };
 
 // Unique, deterministic MJCF names: prefix + joint name, with "_<index>" appended to every joint

@@ -18,9 +18,10 @@ namespace motron::sim {
 class HumanoidReplay {
  public:
   // Binds `model` (not owned; must outlive this object) to `skeleton`, with the MJCF names of
-  // humanoid_layout(skeleton, prefix). Every skeleton joint needs a body of its name; the root a
-  // free joint and every joint whose rotation moves a descendant a ball joint. Throws
-  // motron::Error naming the first missing or mistyped element.
+  // humanoid_layout(skeleton, prefix). Every skeleton joint needs a body of its name (child of
+  // its parent's body); the root a free joint and every joint that humanoid_layout gives one a
+  // ball joint (those that move a descendant, and the dynamic ones). Throws motron::Error naming
+  // the first missing or mistyped element.
   HumanoidReplay(const mjModel* model, const Skeleton& skeleton, const std::string& prefix = "");
 
   // Writes frame `frame` of `clip` into d->qpos: root translation and orientation into the free
@@ -52,5 +53,20 @@ class HumanoidReplay {
   std::vector<Vec3d> offsets_;
   std::vector<int> body_, site_, qpos_;
 };
+
+// Result of replaying a whole clip.
+struct ReplayStats {
+  int frames = 0;
+  double max_deviation = 0.0;  // metres: MuJoCo's joint positions vs the skeleton's own FK
+  double seconds = 0.0;        // wall time spent in set_qpos + mj_forward (FK check excluded)
+  double seconds_per_frame() const { return frames > 0 ? seconds / frames : 0.0; }
+  // Clip time replayed per wall-clock second.
+  double real_time_factor(double fps) const {
+    return seconds > 0 && fps > 0 ? frames / fps / seconds : 0.0;
+  }
+};
+
+// Applies every frame of `clip` in order and compares each with clip_frame_positions().
+ReplayStats replay_clip(const HumanoidReplay& replay, const Clip& clip, mjData* d);
 
 }  // namespace motron::sim

@@ -28,6 +28,10 @@ motron_add_test(test_training_config_yaml
   SOURCES training/test_config_yaml.cc
   LIBS motron_cli_config)
 
+motron_add_test(test_training_batch
+  SOURCES training/test_training_batch.cc
+  LIBS motron_forecasting)
+
 motron_add_test(test_sim_humanoid
   SOURCES sim/test_mjcf_humanoid.cc sim/test_replay.cc
   LIBS motron_sim)

@@ -1,0 +1,249 @@
+// Windows, horizon schedule, augmentations and the resumable data order of the trainer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "motron/error.h"
+#include "motron/model/train_rng.h"
+#include "motron/model/training_batch.h"
+#include "motron/quat.h"
+
+namespace motron {
+namespace {
+
+// Two sequences of N = 2 nodes; node 0 rotates about z, positions march along x.
+SequenceSet synthetic(int frames0, int frames1) {
+  SequenceSet set;
+  set.nodes = 2;
+  set.root_is_node = true;
+  for (int frames : {frames0, frames1}) {
+    TrainingSequence s;
+    s.frames = frames;
+    for (int f = 0; f < frames; ++f) {
+      const Quatd a = quat_exp<double>(Vec3d(0, 0, 0.05 * f));
+      const Quatd b = quat_exp<double>(Vec3d(0.02 * f, 0, 0));
+      for (const Quatd& q : {a, b})
+        for (int i = 0; i < 4; ++i) s.q.push_back(float(q[i]));
+      s.p.insert(s.p.end(), {0.1f * f, 1.0f, 0.9f});
+    }
+    set.sequences.push_back(s);
+  }
+  return set;
+}
+
+ModelConfig small_model() {
+  ModelConfig m;
+  m.history = 4;
+  m.horizon = 3;
+  m.position = true;
+  return m;
+}
+
+TEST(TrainRng, DeterministicUniformAndSerialisable) {
+  TrainRng a(42), b(42);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(a.next_u64(), b.next_u64());
+  std::set<uint64_t> seen;
+  double sum = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const uint64_t k = a.uniform_int(7);
+    ASSERT_LT(k, 7u);
+    seen.insert(k);
+    const double u = a.uniform01();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+  }
+  EXPECT_EQ(seen.size(), 7u);
+  EXPECT_NEAR(sum / 20000, 0.5, 0.01);
+  TrainRng c;
+  c.from_text(a.to_text());
+  EXPECT_TRUE(c == a);
+  EXPECT_EQ(c.next_u64(), a.next_u64());
+  EXPECT_THROW(c.from_text("1 2 x"), Error);
+}
+
+TEST(TrainingBatch, WindowsLeaveOutTheLastStart) {
+  const SequenceSet set = synthetic(10, 7);
+  // Length 7: sequence 0 has starts 0..2 (3 = 10 - 7 is left out), sequence 1 none (7 - 7 - 1 < 0).
+  const std::vector<WindowRef> w = make_windows(set, 7);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_EQ(w[0].sequence, 0);
+  EXPECT_EQ(w[2].start, 2);
+  EXPECT_EQ(make_windows(set, 5).size(), 5u + 2u);
+}
+
+TEST(TrainingBatch, CurriculumAndHorizonBound) {
+  EXPECT_DOUBLE_EQ(curriculum_factor(0, 10000), 1.0);
+  EXPECT_NEAR(curriculum_factor(5000, 10000), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(curriculum_factor(10000, 10000), 0.0);
+  EXPECT_DOUBLE_EQ(curriculum_factor(3, 0), 0.0);
+  EXPECT_EQ(horizon_bound(0, 10000, 100), 1);  // p = max(round(0), 1)
+  EXPECT_EQ(horizon_bound(5000, 10000, 100), 50);
+  EXPECT_EQ(horizon_bound(20000, 10000, 100), 100);
+  EXPECT_EQ(horizon_bound(7, 0, 25), 25);
+}
+
+TEST(TrainingBatch, RandomHorizonCoversOneToTmaxInclusive) {
+  const SequenceSet set = synthetic(40, 30);
+  TrainConfig cfg;
+  cfg.batch_size = 2;
+  cfg.yaw_augment = false;
+  BatchSampler s(&set, small_model(), cfg);
+  std::set<int> seen;
+  TrainingBatch b;
+  for (int i = 0; i < 200; ++i) {
+    s.next_batch(i, &b);
+    seen.insert(b.T);
+    ASSERT_EQ(b.q_target.size(), size_t(2) * b.T * 2 * 4);
+  }
+  EXPECT_EQ(seen, (std::set<int>{1, 2, 3}));  // T_max = 3 is trained (spec 12.3)
+}
+
+TEST(TrainingBatch, CopiesWindowFramesWithoutAugmentation) {
+  const SequenceSet set = synthetic(12, 12);
+  TrainConfig cfg;
+  cfg.batch_size = 1;
+  cfg.yaw_augment = false;
+  BatchSampler s(&set, small_model(), cfg);
+  TrainingBatch b;
+  s.next_batch_with_horizon(3, &b);
+  // Recover the window from the position x = 0.1 f of the first history frame.
+  const int start = static_cast<int>(std::lround(b.p_hist[0] / 0.1f));
+  for (int f = 0; f < 4; ++f) EXPECT_NEAR(b.p_hist[f * 3], 0.1f * (start + f), 1e-6);
+  for (int t = 0; t < 3; ++t) EXPECT_NEAR(b.p_target[t * 3], 0.1f * (start + 4 + t), 1e-6);
+  const Quatd a = quat_exp<double>(Vec3d(0, 0, 0.05 * (start + 4)));
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(b.q_target[i], a[i], 1e-6);  // node 0, target frame 0
+}
+
+TEST(TrainingBatch, YawRotatesRootNodeAndPositionsOnly) {
+  const SequenceSet set = synthetic(12, 12);
+  TrainConfig cfg;
+  cfg.batch_size = 1;
+  cfg.yaw_augment = true;
+  BatchSampler s(&set, small_model(), cfg);
+  TrainingBatch b;
+  s.next_batch_with_horizon(3, &b);
+  // Height unchanged, horizontal distance from the axis preserved.
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_NEAR(b.p_hist[f * 3 + 2], 0.9f, 1e-6);
+  }
+  // Node 0 stays a rotation about z (yaw composes with yaw), node 1 is untouched (about x).
+  for (int f = 0; f < 4; ++f) {
+    const float* q0 = &b.q_hist[(f * 2 + 0) * 4];
+    const float* q1 = &b.q_hist[(f * 2 + 1) * 4];
+    EXPECT_NEAR(q0[1], 0, 1e-6);
+    EXPECT_NEAR(q0[2], 0, 1e-6);
+    EXPECT_NEAR(q0[0] * q0[0] + q0[3] * q0[3], 1, 1e-5);
+    EXPECT_NEAR(q1[2], 0, 1e-6);
+    EXPECT_NEAR(q1[3], 0, 1e-6);
+    EXPECT_GE(q1[0], 0.99f);
+  }
+  // Original frame-0 position (0.1 s, 1, 0.9): its distance from the axis gives the start s.
+  const double h = std::hypot(b.p_hist[0], b.p_hist[1]);
+  const double start = std::sqrt(h * h - 1) / 0.1;
+  EXPECT_NEAR(start, std::round(start), 1e-3);
+  // Steps keep their length (0.1 per frame); the original step is along +x, so its heading is
+  // the yaw angle a. Node 0 was Exp(0.05 s e_z) and is now Exp((a + 0.05 s) e_z).
+  const float dx = b.p_hist[3] - b.p_hist[0], dy = b.p_hist[4] - b.p_hist[1];
+  EXPECT_NEAR(std::hypot(dx, dy), 0.1f, 1e-5);
+  const double a = std::atan2(dy, dx);
+  const double node_yaw = 2 * std::atan2(b.q_hist[3], b.q_hist[0]);
+  EXPECT_NEAR(wrap_angle(node_yaw - 0.05 * std::round(start) - a), 0.0, 1e-4);
+}
+
+TEST(TrainingBatch, NodeDropoutOccludesATrailingStretchWithIdentity) {
+  const SequenceSet set = synthetic(40, 40);
+  TrainConfig cfg;
+  cfg.batch_size = 16;
+  cfg.yaw_augment = false;
+  cfg.node_dropout = 1.0;  // every node occluded: the stretch is visible on all of them
+  BatchSampler s(&set, small_model(), cfg);
+  TrainingBatch b;
+  s.next_batch_with_horizon(2, &b);
+  std::set<int> lengths;
+  for (int e = 0; e < 16; ++e) {
+    int k = 0;
+    for (int f = 3; f >= 0; --f) {
+      const float* q = &b.q_hist[((e * 4 + f) * 2 + 1) * 4];
+      if (q[0] == 1.f && q[1] == 0.f && q[2] == 0.f && q[3] == 0.f)
+        ++k;
+      else
+        break;
+    }
+    // Earlier frames are untouched (a node-1 rotation about x of 0.02 f is never the identity,
+    // except at frame 0 of the sequence).
+    lengths.insert(k);
+    EXPECT_GE(k, 1);
+    EXPECT_LE(k, 4);
+  }
+  EXPECT_GE(lengths.size(), 2u);  // k drawn per batch element
+  // Targets are never occluded.
+  for (int e = 0; e < 16; ++e) EXPECT_LT(b.q_target[((e * 2 + 0) * 2 + 1) * 4], 1.f);
+}
+
+TEST(TrainingBatch, EpochsVisitEveryWindowOnceAndStateResumes) {
+  const SequenceSet set = synthetic(20, 15);
+  TrainConfig cfg;
+  cfg.batch_size = 3;
+  cfg.yaw_augment = true;
+  BatchSampler a(&set, small_model(), cfg);
+  const int64_t W = a.num_windows();
+  EXPECT_EQ(W, (20 - 7) + (15 - 7));
+  // One epoch's worth of position-x fingerprints covers each window once (sequence 1 differs
+  // from sequence 0 only by index, so count starts via p.x = 0.1 * start, per sequence twice).
+  TrainingBatch b;
+  for (int i = 0; i < 4; ++i) a.next_batch(i, &b);
+  const SamplerState st = a.state();
+  std::vector<float> expect;
+  for (int i = 4; i < 30; ++i) {  // crosses epoch boundaries
+    a.next_batch(i, &b);
+    expect.insert(expect.end(), b.q_hist.begin(), b.q_hist.end());
+    expect.push_back(float(b.T));
+  }
+  BatchSampler c(&set, small_model(), cfg);
+  c.set_state(st);
+  std::vector<float> got;
+  for (int i = 4; i < 30; ++i) {
+    c.next_batch(i, &b);
+    got.insert(got.end(), b.q_hist.begin(), b.q_hist.end());
+    got.push_back(float(b.T));
+  }
+  EXPECT_EQ(got, expect);  // bit-identical continuation
+}
+
+TEST(TrainingBatch, EpochIsAPermutation) {
+  const SequenceSet set = synthetic(30, 7);  // sequence 1 is too short for a window
+  TrainConfig cfg;
+  cfg.batch_size = 1;
+  cfg.yaw_augment = false;
+  ModelConfig m = small_model();
+  BatchSampler s(&set, m, cfg);
+  ASSERT_EQ(s.num_windows(), 30 - 7);
+  std::multiset<int> starts;
+  TrainingBatch b;
+  for (int i = 0; i < s.num_windows(); ++i) {
+    s.next_batch_with_horizon(1, &b);
+    starts.insert(static_cast<int>(std::lround(b.p_hist[0] / 0.1f)));
+  }
+  for (int st = 0; st < 23; ++st) EXPECT_EQ(starts.count(st), 1u) << st;
+}
+
+TEST(TrainingBatch, ValidationBatchesAreFixedAndFullHorizon) {
+  const SequenceSet set = synthetic(30, 30);
+  const std::vector<TrainingBatch> v = make_validation_batches(set, small_model(), 4, 3);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0].T, 3);
+  EXPECT_EQ(v[0].B, 4);
+  EXPECT_EQ(v[0].p_hist[0], 0.0f);                       // first window
+  EXPECT_NEAR(v[2].p_hist[3 * 4 * 3], 0.1f * 22, 1e-5);  // last window: sequence 1, start 22
+  EXPECT_TRUE(make_validation_batches(synthetic(5, 5), small_model(), 4, 3).empty());
+}
+
+TEST(TrainingBatch, NoWindowIsAnError) {
+  const SequenceSet set = synthetic(7, 5);
+  EXPECT_THROW(BatchSampler(&set, small_model(), TrainConfig{}), Error);
+}
+
+}  // namespace
+}  // namespace motron

@@ -12,3 +12,16 @@ add_library(motron_forecasting
 )
 target_include_directories(motron_forecasting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_forecasting PUBLIC Eigen3::Eigen)
+
+# Metrics, baselines, test-window protocols and the evaluator (spec 8).
+target_sources(motron_forecasting PRIVATE
+  src/metrics/pose_metrics.cc
+  src/metrics/sample_metrics.cc
+  src/metrics/best_of_n.cc
+  src/metrics/metric_table.cc
+  src/eval/numpy_random.cc
+  src/eval/windows.cc
+  src/eval/forecaster.cc
+  src/eval/baselines.cc
+  src/eval/evaluator.cc
+)

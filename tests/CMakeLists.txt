@@ -39,3 +39,9 @@ motron_add_test(test_sim_humanoid
 motron_add_test(test_mixture_loss
   SOURCES forecasting/test_mixture_loss.cc
   LIBS motron_forecasting)
+
+motron_add_test(test_metrics
+  SOURCES metrics/test_pose_metrics.cc metrics/test_sample_metrics.cc metrics/test_windows.cc
+    metrics/test_evaluator.cc
+  LIBS motron_forecasting)
+target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,52 @@
+// Runs forecasters over test windows and accumulates every metric of spec 8 into a MetricTable.
+//
+// Methods and metrics written (per window, per step 1..T):
+//   <point_method>        mae_l2, mpjpe_mm                (every forecaster's point estimate)
+//   mlmode, bo<N>         mae_l2, mpjpe_mm                (forecasters that return modes)
+//   <name>                nll                             (forecasters with a distribution)
+//   <name>                kde_nll, apd, ade, fde          (with samples > 0)
+// Static joints of every prediction (points, modes, samples) are set to the identity first;
+// the ground truth is the raw clip. Distances are in mm for mpjpe_mm and metres for apd/ade/fde.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "motron/clip.h"
+#include "motron/eval/forecaster.h"
+#include "motron/eval/windows.h"
+#include "motron/metrics/metric_table.h"
+
+namespace motron {
+
+struct EvalOptions {
+  int steps = 25;     // T, prediction steps scored
+  int samples = 0;    // sampled futures per window for the sample metrics; 0 = off
+  uint64_t seed = 0;  // sampling seed; window i uses a seed derived from (seed, i)
+  std::vector<int> best_of = {3, 5};
+  // Joints whose positions enter kde_nll/apd/ade/fde; empty = movable_joints(skeleton).
+  std::vector<int> sample_joints;
+};
+
+// Called after each window with (windows done, total).
+using EvalProgress = std::function<void(size_t, size_t)>;
+
+// Every window must leave room for each forecaster's history and the T steps in its clip.
+void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<EvalWindow>& windows,
+                      const std::vector<const Forecaster*>& forecasters, const EvalOptions& options,
+                      MetricTable* table, const EvalProgress& progress = {});
+
+// Per-step MAE-L2 (radians) and MPJPE (mm) of a predicted sequence against the truth; the
+// prediction's static joints are set to the identity on a copy.
+struct PointErrors {
+  std::vector<double> mae_l2, mpjpe_mm;
+};
+PointErrors point_errors(const Skeleton& skel, const PoseSequence& prediction,
+                         const PoseSequence& truth);
+
+// The seed for window i: a splitmix64 mix of (seed, i), so windows are independent and a run is
+// reproducible regardless of evaluation order.
+uint64_t window_seed(uint64_t seed, uint64_t window_index);
+
+}  // namespace motron

@@ -1,0 +1,66 @@
+// One interface for everything `motron-sim evaluate` compares: the baselines and the Motron
+// forecaster (through an adapter over the network and its output distribution).
+//
+// A forecaster sees the last H frames of full-skeleton poses (local quaternions per joint as in
+// Clip, joint 0 = root orientation, plus root positions) at its own frame rate and predicts the
+// next T poses. It may also return its mixture components and a distribution to score and sample.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "motron/clip.h"
+#include "motron/quat.h"
+
+namespace motron {
+
+// Consecutive full-skeleton poses: local rotations [frames * joints] (row-major by frame) and the
+// root position per frame (metres, world).
+struct PoseSequence {
+  int joints = 0;
+  std::vector<Quatd> rotations;
+  std::vector<Vec3d> root_translation;
+
+  int frames() const { return static_cast<int>(root_translation.size()); }
+  void resize(int frames, int joints);  // identity rotations, zero translation
+  Quatd* pose(int f) { return rotations.data() + size_t(f) * joints; }
+  const Quatd* pose(int f) const { return rotations.data() + size_t(f) * joints; }
+};
+
+// Frames first .. first+count-1 of a clip. Throws motron::Error if they are not all inside.
+PoseSequence slice_clip(const Clip& clip, int first, int count);
+
+// The probabilistic part of a forecast (Motron's mixture, spec 4 and 5).
+class ForecastDistribution {
+ public:
+  virtual ~ForecastDistribution() = default;
+  // log p of the true future per step (spec 8 "Other metrics": -log p averaged over nodes, so
+  // this returns the node-averaged log-likelihood; the NLL metric negates it). truth holds
+  // exactly the forecast's steps.
+  virtual std::vector<double> log_likelihood_per_step(const PoseSequence& truth) const = 0;
+  // `count` sampled futures (spec 5.2), reproducible from the seed.
+  virtual std::vector<PoseSequence> sample(int count, uint64_t seed) const = 0;
+};
+
+struct Forecast {
+  PoseSequence point;                // the point estimate (W-Mean for Motron)
+  std::vector<PoseSequence> modes;   // mixture component means (may be empty)
+  std::vector<double> mode_weights;  // pi, one per mode
+  std::shared_ptr<const ForecastDistribution> distribution;  // null for deterministic methods
+};
+
+class Forecaster {
+ public:
+  virtual ~Forecaster() = default;
+  // Name of the forecaster; also the method name of its distribution metrics ("motron").
+  virtual std::string name() const = 0;
+  // Method name of the point estimate ("zero_velocity", "wmean").
+  virtual std::string point_method() const { return name(); }
+  virtual int history_frames() const = 0;
+  // Predicts `steps` poses after the history's last frame. history.frames() == history_frames().
+  virtual Forecast predict(const PoseSequence& history, int steps) const = 0;
+};
+
+}  // namespace motron

@@ -1,0 +1,141 @@
+#include "motron/eval/evaluator.h"
+
+#include <algorithm>
+
+#include "motron/error.h"
+#include "motron/metrics/best_of_n.h"
+#include "motron/metrics/pose_metrics.h"
+#include "motron/metrics/sample_metrics.h"
+
+namespace motron {
+
+uint64_t window_seed(uint64_t seed, uint64_t window_index) {
+  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (window_index + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+PointErrors point_errors(const Skeleton& skel, const PoseSequence& prediction,
+                         const PoseSequence& truth) {
+  const int T = truth.frames();
+  const int J = skel.num_joints();
+  if (prediction.frames() < T || prediction.joints != J || truth.joints != J)
+    throw Error("point_errors: prediction and truth do not match the skeleton or horizon");
+  PointErrors e;
+  e.mae_l2.resize(T);
+  e.mpjpe_mm.resize(T);
+  std::vector<Quatd> pose(J);
+  for (int t = 0; t < T; ++t) {
+    std::copy(prediction.pose(t), prediction.pose(t) + J, pose.begin());
+    set_static_joints_identity(skel, pose.data());
+    e.mae_l2[t] = mae_l2(pose.data(), truth.pose(t), J);
+    e.mpjpe_mm[t] = 1000.0 * mpjpe(skel, pose.data(), truth.pose(t));
+  }
+  return e;
+}
+
+namespace {
+
+// Root-relative positions of the chosen joints, one row per step.
+FlatTrajectory flatten(const Skeleton& skel, const PoseSequence& seq,
+                       const std::vector<int>& joints, int steps, bool static_identity) {
+  FlatTrajectory m(steps, 3 * joints.size());
+  std::vector<Quatd> pose(skel.num_joints());
+  for (int t = 0; t < steps; ++t) {
+    std::copy(seq.pose(t), seq.pose(t) + skel.num_joints(), pose.begin());
+    if (static_identity) set_static_joints_identity(skel, pose.data());
+    const std::vector<Vec3d> p = root_relative_positions(skel, pose.data());
+    for (size_t k = 0; k < joints.size(); ++k) m.row(t).segment<3>(3 * k) = p[joints[k]];
+  }
+  return m;
+}
+
+void score_samples(const Skeleton& skel, const std::vector<PoseSequence>& samples,
+                   const PoseSequence& truth, const std::vector<int>& joints, int steps,
+                   const std::string& method, const std::string& action, MetricTable* table) {
+  std::vector<FlatTrajectory> flat;
+  flat.reserve(samples.size());
+  for (const PoseSequence& s : samples) {
+    if (s.frames() < steps || s.joints != skel.num_joints())
+      throw Error(method + ": a sample does not match the skeleton or horizon");
+    flat.push_back(flatten(skel, s, joints, steps, true));
+  }
+  const FlatTrajectory gt = flatten(skel, truth, joints, steps, false);
+  std::vector<double> kde(steps, 0.0);
+  std::vector<Vec3d> pts(flat.size());
+  for (int t = 0; t < steps; ++t)
+    for (size_t k = 0; k < joints.size(); ++k) {
+      for (size_t s = 0; s < flat.size(); ++s) pts[s] = flat[s].row(t).segment<3>(3 * k);
+      kde[t] += kde_nll_clipped(pts, gt.row(t).segment<3>(3 * k));
+    }
+  const SampleCurves c = sample_metric_curves(flat, gt);
+  table->add(method, action, "kde_nll", kde);
+  table->add(method, action, "apd", c.apd);
+  table->add(method, action, "ade", c.ade);
+  table->add(method, action, "fde", c.fde);
+}
+
+}  // namespace
+
+void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<EvalWindow>& windows,
+                      const std::vector<const Forecaster*>& forecasters, const EvalOptions& options,
+                      MetricTable* table, const EvalProgress& progress) {
+  const int T = options.steps;
+  if (T < 1) throw Error("evaluate: the horizon must be at least one step");
+  if (options.samples == 1) throw Error("evaluate: --samples needs at least 2 samples");
+  const int max_best_of = options.best_of.empty()
+                              ? 0
+                              : *std::max_element(options.best_of.begin(), options.best_of.end());
+  for (size_t w = 0; w < windows.size(); ++w) {
+    const EvalWindow& win = windows[w];
+    if (win.clip < 0 || size_t(win.clip) >= clips.size())
+      throw Error("evaluate: window refers to a missing clip");
+    const Clip& clip = *clips[win.clip];
+    const Skeleton& skel = clip.skeleton;
+    const PoseSequence truth = slice_clip(clip, win.present + 1, T);
+    for (const Forecaster* f : forecasters) {
+      const int H = f->history_frames();
+      const Forecast fc = f->predict(slice_clip(clip, win.present - H + 1, H), T);
+      const PointErrors pe = point_errors(skel, fc.point, truth);
+      table->add(f->point_method(), win.action, "mae_l2", pe.mae_l2);
+      table->add(f->point_method(), win.action, "mpjpe_mm", pe.mpjpe_mm);
+      if (!fc.modes.empty()) {
+        if (fc.mode_weights.size() != fc.modes.size())
+          throw Error(f->name() + ": one weight per mode expected");
+        const std::vector<int> top = top_modes(fc.mode_weights, std::max(max_best_of, 1));
+        std::vector<std::vector<double>> mae, mpj;
+        for (int k : top) {
+          const PointErrors e = point_errors(skel, fc.modes[k], truth);
+          mae.push_back(e.mae_l2);
+          mpj.push_back(e.mpjpe_mm);
+        }
+        table->add("mlmode", win.action, "mae_l2", mae[0]);
+        table->add("mlmode", win.action, "mpjpe_mm", mpj[0]);
+        for (int n : options.best_of) {
+          const size_t keep = std::min(size_t(std::max(n, 1)), top.size());
+          const std::vector<std::vector<double>> a(mae.begin(), mae.begin() + keep);
+          const std::vector<std::vector<double>> b(mpj.begin(), mpj.begin() + keep);
+          const std::string method = "bo" + std::to_string(n);
+          table->add(method, win.action, "mae_l2", a[best_candidate(a)]);
+          table->add(method, win.action, "mpjpe_mm", b[best_candidate(b)]);
+        }
+      }
+      if (fc.distribution) {
+        std::vector<double> nll = fc.distribution->log_likelihood_per_step(truth);
+        for (double& v : nll) v = -v;
+        table->add(f->name(), win.action, "nll", nll);
+        if (options.samples > 0) {
+          const std::vector<int> joints =
+              options.sample_joints.empty() ? movable_joints(skel) : options.sample_joints;
+          const std::vector<PoseSequence> samples =
+              fc.distribution->sample(options.samples, window_seed(options.seed, w));
+          score_samples(skel, samples, truth, joints, T, f->name(), win.action, table);
+        }
+      }
+    }
+    if (progress) progress(w + 1, windows.size());
+  }
+}
+
+}  // namespace motron

@@ -48,6 +48,7 @@ struct MixtureLossScratch {
   std::vector<PosCell<S>> pos;          // [T][Z] for the current b
   std::vector<S> gamma;                 // [T][Z] responsibilities of the current (b, n) or b
   std::vector<S> logpi, pi, gamma_sum;  // [Z]
+  std::vector<S> ex, th;                // exp and tanh of the current b's raw covariance outputs
 };
 
 template <typename S>
@@ -76,6 +77,13 @@ void check_view(const MixtureView<S>& v, const MixtureTargets<S>& y) {
       throw Error(where + ": the position branch needs m, wp and the target p");
     if (!(v.velocity_factor > S(0))) throw Error(where + ": velocity_factor must be positive");
   }
+}
+
+// A += h (u u^T - Sinv): the covariance gradient of h * log N (spec 4.1, see gaussian3_logprob).
+template <typename S>
+inline void add_logprob_cov_grad(S h, const Vec3<S>& u, const Mat3<S>& Sinv, Mat3<S>& A) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) A(i, j) += h * (u[i] * u[j] - Sinv(i, j));
 }
 
 // log softmax of logits[0..Z); also the softmax itself.
@@ -136,10 +144,23 @@ S mixture_loss(const MixtureView<S>& v, const MixtureTargets<S>& y, MixtureLossW
   S* pi = sc.pi.data();
   S* gsum = sc.gamma_sum.data();
 
+  // exp/tanh of one b's raw covariance outputs, evaluated with Eigen's SIMD kernels.
+  const size_t per_b = size_t(T) * N * Z * 6;
+  sc.ex.resize(std::max(sc.ex.size(), per_b));
+  sc.th.resize(std::max(sc.th.size(), per_b));
+  auto activate = [&](const S* raw, size_t count) {
+    using Arr = Eigen::Array<S, Eigen::Dynamic, 1>;
+    const Eigen::Map<const Arr> r(raw, Eigen::Index(count));
+    Eigen::Map<Arr>(sc.ex.data(), Eigen::Index(count)) = r.exp();
+    Eigen::Map<Arr>(sc.th.data(), Eigen::Index(count)) = r.tanh();
+  };
+
   S loss = 0;
   for (int b = 0; b < B; ++b) {
     log_softmax(v.logits + size_t(b) * Z, Z, logpi, pi);
     std::fill(gsum, gsum + Z, S(0));
+    activate(v.w + b * per_b, per_b);
+    const size_t base_b = size_t(b) * T * N * Z;
 
     for (int n = 0; n < N; ++n) {
       // ---- Forward: integrate Sigma_t per mode and evaluate the component densities.
@@ -151,10 +172,10 @@ S mixture_loss(const MixtureView<S>& v, const MixtureTargets<S>& y, MixtureLossW
           const Quat<S> dq = Eigen::Map<const Quat<S>>(v.dq + 4 * i);
           const Quat<S> mu = Eigen::Map<const Quat<S>>(v.mu + 4 * i);
           const Quat<S> yq = Eigen::Map<const Quat<S>>(y.q + 4 * ((size_t(b) * T + t) * N + n));
-          cov_head_forward(v.w + 6 * i, S(1), cell.head);
+          const size_t j = 6 * (i - base_b);
+          cov_head_from_activations(&sc.ex[j], &sc.th[j + 3], S(1), cell.head);
           cell.R = quat_to_matrix(dq);
-          cell.Sigma = lower_outer(cell.head.L);
-          cell.Sigma.noalias() += cell.R * Sprev * cell.R.transpose();
+          cell.Sigma = lower_outer(cell.head.L) + sandwich(cell.R, Sprev);
           Mat3<S> Li;
           S logdet;
           spd3_inverse_factor(cell.Sigma, Li, logdet);
@@ -191,7 +212,7 @@ S mixture_loss(const MixtureView<S>& v, const MixtureTargets<S>& y, MixtureLossW
           const size_t i = ((size_t(b) * T + t) * N + n) * Z + k;
           const RotCell<S>& cell = cells[t * Z + k];
           const S cg = c * gamma[t * Z + k];
-          A.noalias() += (S(0.5) * cg) * (cell.u * cell.u.transpose() - cell.Sinv);
+          add_logprob_cov_grad(S(0.5) * cg, cell.u, cell.Sinv, A);
           if (grad->mu) {
             // e = Log(r), r = y (x) mu*: d/dmu = conj(y* (x) J^T de).
             const Vec3<S> ge = -cg * cell.u;
@@ -202,18 +223,17 @@ S mixture_loss(const MixtureView<S>& v, const MixtureTargets<S>& y, MixtureLossW
             const Quat<S> gmc = quat_mul(quat_conj(yq), gr);
             Eigen::Map<Quat<S>>(grad->mu + 4 * i) = quat_conj(gmc);
           }
-          if (grad->w) {
-            const Mat3<S> GL = S(2) * A * cell.head.L;
-            cov_head_backward(cell.head, GL, grad->w + 6 * i);
-          }
+          if (grad->w)
+            cov_head_backward(cell.head, Mat3<S>(S(2) * mul3(A, cell.head.L)), grad->w + 6 * i);
+          const Mat3<S> AR = mul3(A, cell.R);
           if (grad->dq) {
-            const Mat3<S> Sprev =
-                t > 0 ? cells[(t - 1) * Z + k].Sigma : Mat3<S>(Mat3<S>::Identity() * s0);
-            const Mat3<S> GR = S(2) * A * cell.R * Sprev;
+            // dL/dR = 2 A R Sigma_{t-1}.
+            const Mat3<S> GR = t > 0 ? Mat3<S>(S(2) * mul3(AR, cells[(t - 1) * Z + k].Sigma))
+                                     : Mat3<S>(AR * (S(2) * s0));
             const Quat<S> dq = Eigen::Map<const Quat<S>>(v.dq + 4 * i);
             Eigen::Map<Quat<S>>(grad->dq + 4 * i) = quat_matrix_grad(dq, GR);
           }
-          if (t > 0) A = (cell.R.transpose() * A * cell.R).eval();
+          if (t > 0) A = mul3(Mat3<S>(cell.R.transpose()), AR);
         }
       }
     }
@@ -223,13 +243,15 @@ S mixture_loss(const MixtureView<S>& v, const MixtureTargets<S>& y, MixtureLossW
       PosCell<S>* pc = sc.pos.data();
       const S scale = S(1) / v.velocity_factor;
       const Vec3<S> p0 = Eigen::Map<const Vec3<S>>(v.p0 + 3 * size_t(b));
+      activate(v.wp + size_t(b) * T * Z * 6, size_t(T) * Z * 6);
       for (int k = 0; k < Z; ++k) {
         Mat3<S> Sp = Mat3<S>::Identity() * s0;
         Vec3<S> mp = p0;
         for (int t = 0; t < T; ++t) {
           const size_t i = (size_t(b) * T + t) * Z + k;
           PosCell<S>& cell = pc[t * Z + k];
-          cov_head_forward(v.wp + 6 * i, scale, cell.head);
+          const size_t j = 6 * (size_t(t) * Z + k);
+          cov_head_from_activations(&sc.ex[j], &sc.th[j + 3], scale, cell.head);
           Sp += lower_outer(cell.head.L);
           mp += Eigen::Map<const Vec3<S>>(v.m + 3 * i);
           const Vec3<S> e = Eigen::Map<const Vec3<S>>(y.p + 3 * (size_t(b) * T + t)) - mp;
@@ -257,13 +279,11 @@ S mixture_loss(const MixtureView<S>& v, const MixtureTargets<S>& y, MixtureLossW
             const size_t i = (size_t(b) * T + t) * Z + k;
             const PosCell<S>& cell = pc[t * Z + k];
             const S cg = c * gamma[t * Z + k];
-            A.noalias() += (S(0.5) * cg) * (cell.u * cell.u.transpose() - cell.Sinv);
+            add_logprob_cov_grad(S(0.5) * cg, cell.u, cell.Sinv, A);
             gm += cg * cell.u;
             if (grad->m) Eigen::Map<Vec3<S>>(grad->m + 3 * i) = gm;
-            if (grad->wp) {
-              const Mat3<S> GL = S(2) * A * cell.head.L;
-              cov_head_backward(cell.head, GL, grad->wp + 6 * i);
-            }
+            if (grad->wp)
+              cov_head_backward(cell.head, Mat3<S>(S(2) * mul3(A, cell.head.L)), grad->wp + 6 * i);
           }
         }
       }

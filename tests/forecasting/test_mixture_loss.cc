@@ -436,7 +436,9 @@ TEST(MixtureLoss, MatchesNaiveComputation) {
     const double Ln = naive_loss(pr, &nq, &np);
     EXPECT_NEAR(L, Ln, 1e-10 * std::abs(Ln));
     EXPECT_LT((vec(llq) - vec(nq)).norm(), 1e-10 * vec(nq).norm());
-    if (pos) EXPECT_LT((vec(llp) - vec(np)).norm(), 1e-10 * vec(np).norm());
+    if (pos) {
+      EXPECT_LT((vec(llp) - vec(np)).norm(), 1e-10 * vec(np).norm());
+    }
   }
 }
 

@@ -28,13 +28,14 @@ struct CovHead {
   Mat3<S> L;     // diag(sigma) Lc (lower triangular)
 };
 
-// raw = 6 head outputs: sigma = exp(raw[0:3]) * scale, rho~ = 0.99 tanh(raw[3:6]).
+// From the activations: ex[i] = exp(raw[i]) and th[i] = tanh(raw[3 + i]), i = 0..2, so callers
+// can evaluate the transcendentals for a whole batch at once with SIMD.
 template <typename S>
-inline void cov_head_forward(const S* raw, S scale, CovHead<S>& h) {
-  for (int i = 0; i < 3; ++i) h.sigma[i] = std::exp(raw[i]) * scale;
-  h.a = S(0.99) * std::tanh(raw[3]);
-  h.b = S(0.99) * std::tanh(raw[4]);
-  h.c = S(0.99) * std::tanh(raw[5]);
+inline void cov_head_from_activations(const S* ex, const S* th, S scale, CovHead<S>& h) {
+  for (int i = 0; i < 3; ++i) h.sigma[i] = ex[i] * scale;
+  h.a = S(0.99) * th[0];
+  h.b = S(0.99) * th[1];
+  h.c = S(0.99) * th[2];
   h.sa = std::sqrt(S(1) - h.a * h.a);
   h.sb = std::sqrt(S(1) - h.b * h.b);
   h.sc = std::sqrt(S(1) - h.c * h.c);
@@ -42,6 +43,14 @@ inline void cov_head_forward(const S* raw, S scale, CovHead<S>& h) {
   h.L << s0, S(0), S(0),          //
       s1 * h.a, s1 * h.sa, S(0),  //
       s2 * h.b, s2 * h.c * h.sb, s2 * h.sb * h.sc;
+}
+
+// raw = 6 head outputs: sigma = exp(raw[0:3]) * scale, rho~ = 0.99 tanh(raw[3:6]).
+template <typename S>
+inline void cov_head_forward(const S* raw, S scale, CovHead<S>& h) {
+  const S ex[3] = {std::exp(raw[0]), std::exp(raw[1]), std::exp(raw[2])};
+  const S th[3] = {std::tanh(raw[3]), std::tanh(raw[4]), std::tanh(raw[5])};
+  cov_head_from_activations(ex, th, scale, h);
 }
 
 // Given G = dF/dL (only the lower triangle is read), writes dF/draw[0:6].
@@ -112,6 +121,30 @@ inline Mat3<S> inverse_from_factor(const Mat3<S>& Li) {
   return P;
 }
 
+// R S R^T for symmetric S (only the 6 distinct entries are computed).
+template <typename S>
+inline Mat3<S> sandwich(const Mat3<S>& R, const Mat3<S>& Sg) {
+  S M[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      M[i][j] = R(i, 0) * Sg(0, j) + R(i, 1) * Sg(1, j) + R(i, 2) * Sg(2, j);
+  Mat3<S> out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j)
+      out(i, j) = out(j, i) = M[i][0] * R(j, 0) + M[i][1] * R(j, 1) + M[i][2] * R(j, 2);
+  return out;
+}
+
+// General 3x3 product without Eigen's expression machinery (which GCC does not always inline).
+template <typename S>
+inline Mat3<S> mul3(const Mat3<S>& X, const Mat3<S>& Y) {
+  Mat3<S> out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      out(i, j) = X(i, 0) * Y(0, j) + X(i, 1) * Y(1, j) + X(i, 2) * Y(2, j);
+  return out;
+}
+
 constexpr double kLog2Pi = 1.8378770664093454836;
 
 // log N(e; 0, Sigma) from Sigma^-1 and log det Sigma. Also returns u = Sigma^-1 e, from which
@@ -145,7 +178,9 @@ inline Vec3<S> quat_log_jacobian(const Quat<S>& q, Mat34<S>& J) {
     g = iw * iw * iw * (S(-4) / S(3) + S(8) / S(5) * x2 - S(12) / S(7) * x2 * x2);
   } else {
     const S s = std::sqrt(s2);
-    const S phi = wrap_angle(S(2) * std::atan2(s, w));
+    // 2 atan2(s, w) lies in [0, 2 pi], where wrap_angle reduces to one subtraction.
+    S phi = S(2) * std::atan2(s, w);
+    if (phi >= S(M_PI)) phi -= S(2 * M_PI);
     f = phi / s;
     g = (S(2) * w / n2 - f) / s2;
   }

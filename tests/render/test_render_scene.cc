@@ -1,0 +1,351 @@
+// Off-screen rendering of the stick humanoid with forecast ghosts (OSMesa, llvmpipe).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "motron/error.h"
+#include "motron/kinematics.h"
+#include "motron/render/renderer.h"
+#include "motron/sim/mujoco_util.h"
+#include "render_test_env.h"
+#include "render_test_util.h"
+
+namespace motron::render {
+namespace {
+
+using test::stick_pose;
+
+struct Scene {
+  sim::ModelPtr model;
+  sim::DataPtr data;
+  std::unique_ptr<HumanoidBinding> binding;
+  Scene() {
+    model = sim::load_model_file(test::stick_model_path());
+    data.reset(mj_makeData(model.get()));
+    binding = std::make_unique<HumanoidBinding>(model.get(), test::stick_skeleton());
+    binding->apply(stick_pose(), data.get());
+  }
+};
+
+RenderOptions fixed_camera_options(Preset preset, bool overlay = false) {
+  RenderOptions o;
+  o.preset = preset;
+  o.overlay = overlay;
+  o.camera.kind = CameraSpec::Kind::kFixed;
+  o.camera.lookat = Vec3d(0.3, 0.6, 0.8);
+  o.camera.distance = 5.0;
+  o.camera.azimuth = 150;
+  o.camera.elevation = -12;
+  return o;
+}
+
+// Where the images of the last run are kept for a person to look at.
+std::string keep(const Image& img, const std::string& name) {
+  const std::string dir = std::string(MOTRON_BINARY_DIR) + "/test_scratch/render_images";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/" + name + ".png";
+  write_png(path, img);
+  return path;
+}
+
+ForecastFrame three_mode_forecast() {
+  ForecastFrame f;
+  f.time_s = 1.25;
+  f.frame = 50;
+  f.label = "test forecast";
+  HorizonGhosts h;
+  h.horizon_s = 0.5;
+  const double probs[3] = {0.6, 0.3, 0.1};
+  for (int k = 0; k < 3; ++k) {
+    ModeGhost g;
+    g.pose = stick_pose(1.0 + k, Vec3d(0.4, 0.5 + 0.55 * k, 0.95));
+    g.probability = probs[k];
+    h.modes.push_back(g);
+  }
+  f.horizons.push_back(h);
+  f.occluded_joints = {4};  // l_elbow
+  return f;
+}
+
+// Golden images: llvmpipe is deterministic on one machine (same Mesa, same CPU features), so
+// the reference matches byte for byte here. The tolerance allows another Mesa/LLVM build or
+// CPU vector width to round colours and rasterise edges slightly differently: mean absolute
+// difference <= 1.0 level (of 255) and at most 1% of pixels differing by more than 24 levels,
+// while a missing limb, ghost or a wrong colour changes several percent of the pixels.
+void expect_matches_golden(const Image& img, const std::string& name) {
+  const std::string golden = test::source_path("tests/data/render/" + name + ".png");
+  const std::string kept = keep(img, name);
+  if (std::getenv("MOTRON_UPDATE_GOLDEN")) {
+    write_png(golden, img);
+    GTEST_SKIP() << "golden image rewritten: " << golden;
+  }
+  const Image ref = read_png(golden);
+  const ImageDiff d = compare_images(img, ref, 24);
+  EXPECT_LE(d.mean_abs_diff, 1.0) << kept << " vs " << golden;
+  EXPECT_LE(d.fraction_differing, 0.01) << kept << " vs " << golden;
+}
+
+// Pixels whose colour differs from `base` by more than `threshold` in any channel.
+int differing_pixels(const Image& a, const Image& base, int threshold,
+                     std::vector<bool>* mask = nullptr) {
+  int n = 0;
+  if (mask) mask->assign(size_t(a.width) * a.height, false);
+  for (int y = 0; y < a.height; ++y) {
+    for (int x = 0; x < a.width; ++x) {
+      const uint8_t *p = a.pixel(x, y), *q = base.pixel(x, y);
+      bool diff = false;
+      for (int c = 0; c < 3; ++c) diff |= std::abs(int(p[c]) - int(q[c])) > threshold;
+      if (diff) {
+        ++n;
+        if (mask) (*mask)[size_t(y) * a.width + x] = true;
+      }
+    }
+  }
+  return n;
+}
+
+TEST(RenderScene, GoldenReplayQuality) {
+  Scene s;
+  ForecastRenderer r(s.model.get(), *s.binding, fixed_camera_options(Preset::kQuality));
+  const Image img = r.render(s.data.get());
+  ASSERT_EQ(img.width, 640);
+  ASSERT_EQ(img.height, 480);
+  expect_matches_golden(img, "golden_replay_quality");
+}
+
+TEST(RenderScene, GoldenGhostsFastWithOverlay) {
+  Scene s;
+  ForecastRenderer r(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast, true));
+  const ForecastFrame f = three_mode_forecast();
+  const Image img = r.render(s.data.get(), &f);
+  EXPECT_GT(r.last_ghost_geoms(), 0);
+  expect_matches_golden(img, "golden_ghosts_fast");
+}
+
+TEST(RenderScene, HumanIsDrawnInTheMiddle) {
+  Scene s;
+  RenderOptions o = fixed_camera_options(Preset::kFast);
+  o.camera.lookat = Vec3d(0, 0, 0.9);
+  ForecastRenderer r(s.model.get(), *s.binding, o);
+  const Image with = r.render(s.data.get());
+  // Move the human far away: what changes is the human.
+  s.binding->apply(stick_pose(0, Vec3d(50, 50, 0.95)), s.data.get());
+  const Image without = r.render(s.data.get());
+  std::vector<bool> mask;
+  const int n = differing_pixels(with, without, 30, &mask);
+  EXPECT_GT(n, 640 * 480 / 100);  // a person 1.8 m tall at 5 m covers several % of the frame
+  // ... and it is around the image centre, upright (taller than wide).
+  int xmin = 640, xmax = 0, ymin = 480, ymax = 0;
+  for (int y = 0; y < 480; ++y) {
+    for (int x = 0; x < 640; ++x) {
+      if (!mask[size_t(y) * 640 + x]) continue;
+      xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+    }
+  }
+  EXPECT_LT(xmin, 320);
+  EXPECT_GT(xmax, 320);
+  EXPECT_GT(ymax - ymin, xmax - xmin);
+}
+
+TEST(RenderScene, ZeroProbabilityGhostLeavesImageUnchanged) {
+  Scene s;
+  ForecastRenderer r(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast));
+  const Image plain = r.render(s.data.get());
+  ForecastFrame f;
+  HorizonGhosts h;
+  h.horizon_s = 1.0;
+  h.modes.push_back({stick_pose(2.0, Vec3d(0.5, 0.8, 0.95)), 0.0});
+  f.horizons.push_back(h);
+  const Image ghosted = r.render(s.data.get(), &f);
+  EXPECT_EQ(r.last_ghost_geoms(), 0);
+  EXPECT_EQ(plain.rgb, ghosted.rgb);  // byte-equal
+  // The same ghost with a small probability does show.
+  f.horizons[0].modes[0].probability = 0.05;
+  RenderOptions abs = fixed_camera_options(Preset::kFast);
+  abs.opacity_mapping = OpacityMapping::kAbsolute;
+  ForecastRenderer r2(s.model.get(), *s.binding, abs);
+  EXPECT_GT(differing_pixels(r2.render(s.data.get(), &f), plain, 3), 200);
+  EXPECT_GT(r2.last_ghost_geoms(), 0);
+}
+
+TEST(RenderScene, VisibleOpacityGrowsWithProbability) {
+  Scene s;
+  RenderOptions o = fixed_camera_options(Preset::kFast);
+  o.opacity_mapping = OpacityMapping::kAbsolute;
+  o.max_opacity = 0.95;
+  ForecastRenderer r(s.model.get(), *s.binding, o);
+  const Image plain = r.render(s.data.get());
+  ForecastFrame f;
+  f.horizons.resize(1);
+  f.horizons[0].modes.push_back({stick_pose(0.7, Vec3d(0.3, 1.3, 0.95)), 0.0});
+  // The ghost's pixels: those that change at full opacity.
+  f.horizons[0].modes[0].probability = 1.0;
+  std::vector<bool> mask;
+  const Image full = r.render(s.data.get(), &f);
+  ASSERT_GT(differing_pixels(full, plain, 10, &mask), 500);
+  auto mean_change = [&](const Image& img) {
+    double sum = 0;
+    int n = 0;
+    for (size_t i = 0; i < mask.size(); ++i) {
+      if (!mask[i]) continue;
+      for (int c = 0; c < 3; ++c)
+        sum += std::abs(int(img.rgb[i * 3 + c]) - int(plain.rgb[i * 3 + c]));
+      ++n;
+    }
+    return sum / n;
+  };
+  const double at_full = mean_change(full);  // opacity 0.95
+  double previous = 0;
+  for (double p : {0.1, 0.25, 0.5, 0.75}) {
+    f.horizons[0].modes[0].probability = p;
+    const double change = mean_change(r.render(s.data.get(), &f));
+    EXPECT_GT(change, previous + 1.0) << "p = " << p;
+    // The blend is linear in the visible opacity: change / change_at_0.95 = 0.95 p / 0.95.
+    // A ghost's own overlapping capsules blend twice, so allow 0.1 either way.
+    EXPECT_NEAR(change / at_full, p, 0.1) << "p = " << p;
+    previous = change;
+  }
+  EXPECT_GT(at_full, previous);
+}
+
+TEST(RenderScene, GhostsCastNoShadow) {
+  Scene s;
+  // A ghost floating 0.8 m above the floor, to the side: its shadow would fall on open floor.
+  ForecastFrame f;
+  f.horizons.resize(1);
+  f.horizons[0].modes.push_back({stick_pose(0.3, Vec3d(0.3, 1.2, 1.75)), 1.0});
+  ForecastRenderer fast(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast));
+  std::vector<bool> ghost_mask;
+  ASSERT_GT(
+      differing_pixels(fast.render(s.data.get(), &f), fast.render(s.data.get()), 2, &ghost_mask),
+      500);
+  ForecastRenderer quality(s.model.get(), *s.binding, fixed_camera_options(Preset::kQuality));
+  const Image plain = quality.render(s.data.get());
+  const Image ghosted = quality.render(s.data.get(), &f);
+  keep(ghosted, "ghost_no_shadow_quality");
+  // Outside the ghost's own silhouette (grown by 3 pixels for multisampled edges) no pixel may
+  // darken: no shadow on the floor. (The floor's reflection of the ghost brightens pixels there,
+  // which is allowed.)
+  int outside = 0;
+  for (int y = 0; y < 480; ++y) {
+    for (int x = 0; x < 640; ++x) {
+      const uint8_t *p = ghosted.pixel(x, y), *q = plain.pixel(x, y);
+      const int darker = (int(q[0]) + q[1] + q[2]) - (int(p[0]) + p[1] + p[2]);
+      if (darker <= 15) continue;
+      bool near_ghost = false;
+      for (int dy = -3; dy <= 3 && !near_ghost; ++dy) {
+        for (int dx = -3; dx <= 3 && !near_ghost; ++dx) {
+          const int xx = std::clamp(x + dx, 0, 639), yy = std::clamp(y + dy, 0, 479);
+          near_ghost = ghost_mask[size_t(yy) * 640 + xx];
+        }
+      }
+      outside += !near_ghost;
+    }
+  }
+  EXPECT_LT(outside, 20);
+}
+
+TEST(RenderScene, OcclusionMarkerIsRed) {
+  Scene s;
+  ForecastRenderer r(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast));
+  const Image plain = r.render(s.data.get());
+  ForecastFrame f;
+  f.occluded_joints = {2};  // head
+  const Image marked = r.render(s.data.get(), &f);
+  int red = 0;
+  for (int y = 0; y < 480; ++y) {
+    for (int x = 0; x < 640; ++x) {
+      const uint8_t* p = marked.pixel(x, y);
+      if (p[0] > 180 && p[1] < 80 && p[2] < 80 && plain.pixel(x, y)[0] < 180) ++red;
+    }
+  }
+  EXPECT_GT(red, 50);
+  f.occluded_joints = {99};
+  EXPECT_THROW(r.render(s.data.get(), &f), Error);
+}
+
+TEST(RenderScene, HighDefinitionFrame) {
+  Scene s;
+  RenderOptions o = fixed_camera_options(Preset::kFast, true);
+  o.width = 1280;
+  o.height = 720;
+  ForecastRenderer r(s.model.get(), *s.binding, o);
+  const ForecastFrame f = three_mode_forecast();
+  const Image img = r.render(s.data.get(), &f);
+  ASSERT_EQ(img.width, 1280);
+  ASSERT_EQ(img.height, 720);
+  keep(img, "hd_1280x720");
+  // Not a blank frame: many distinct colours and the human's skin tone near the centre column.
+  int skin = 0;
+  for (int y = 0; y < 720; ++y) {
+    for (int x = 440; x < 840; ++x) {
+      const uint8_t* p = img.pixel(x, y);
+      if (p[0] > 150 && p[0] > p[2] + 15 && p[1] > 120) ++skin;
+    }
+  }
+  EXPECT_GT(skin, 2000);
+}
+
+TEST(RenderScene, CameraPresets) {
+  Scene s;
+  RenderOptions o = fixed_camera_options(Preset::kFast);
+  o.camera = parse_camera("side");
+  ForecastRenderer named(s.model.get(), *s.binding, o);
+  const Image a = named.render(s.data.get());
+  o.camera = parse_camera("tracking");
+  ForecastRenderer track(s.model.get(), *s.binding, o);
+  const Image b = track.render(s.data.get());
+  // The tracking camera keeps the human in view when he walks 3 m away.
+  s.binding->apply(stick_pose(0, Vec3d(3, -2, 0.95)), s.data.get());
+  const Image c = track.render(s.data.get());
+  EXPECT_GT(differing_pixels(a, b, 30), 10000);  // different viewpoints
+  // Same pose, same relative view: the human's pixels mostly coincide (the floor moves).
+  int human_b = 0, human_c = 0;
+  for (size_t i = 0; i < b.rgb.size(); i += 3) {
+    human_b += b.rgb[i] > 180 && b.rgb[i + 1] > 160;
+    human_c += c.rgb[i] > 180 && c.rgb[i + 1] > 160;
+  }
+  EXPECT_GT(human_b, 1000);
+  EXPECT_NEAR(double(human_c) / human_b, 1.0, 0.15);
+  o.camera = parse_camera("no_such_camera");
+  ForecastRenderer bad(s.model.get(), *s.binding, o);
+  EXPECT_THROW(bad.render(s.data.get()), Error);
+}
+
+TEST(RenderScene, BindingMatchesSkeletonKinematics) {
+  Scene s;
+  const Pose p = stick_pose(0.4, Vec3d(0.2, -0.1, 0.9));
+  s.binding->apply(p, s.data.get());
+  mj_kinematics(s.model.get(), s.data.get());
+  const Skeleton sk = test::stick_skeleton();
+  std::vector<Vec3d> pos(sk.joints.size());
+  std::vector<Quatd> rot(sk.joints.size());
+  forward_kinematics<double>(sk, p.local.data(), p.root_translation, true, pos.data(), rot.data());
+  for (int j = 0; j < sk.num_joints(); ++j) {
+    const mjtNum* x = s.data->xpos + 3 * s.binding->body_of_joint(j);
+    EXPECT_NEAR((Vec3d(x[0], x[1], x[2]) - pos[j]).norm(), 0, 1e-9) << sk.joints[j];
+  }
+  Pose bad = p;
+  bad.local.pop_back();
+  EXPECT_THROW(s.binding->apply(bad, s.data.get()), Error);
+}
+
+TEST(RenderScene, OnlyOsMesaIsLoaded) {
+  Scene s;
+  ForecastRenderer r(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast));
+  r.render(s.data.get());
+  std::ifstream maps("/proc/self/maps");
+  std::stringstream ss;
+  ss << maps.rdbuf();
+  const std::string m = ss.str();
+  EXPECT_NE(m.find("libOSMesa"), std::string::npos);
+  EXPECT_EQ(m.find("libEGL"), std::string::npos);
+  EXPECT_EQ(m.find("libGLX"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace motron::render

@@ -15,24 +15,24 @@
         <geom name="floor" type="plane" size="20 20 0.1" material="grid"/>
         <body name="Hips" pos="0 0 0.897101059" quat="0.707106781 0.707106781 0 0">
             <freejoint name="Hips"/>
-            <geom type="capsule" fromto="0 0 0 -0.132948591 0 0" size="0.06" density="1000" rgba="0.3 0.5 0.8 1"/>
-            <geom type="capsule" fromto="0 0 0 0.132948826 0 0" size="0.06" density="1000" rgba="0.3 0.5 0.8 1"/>
+            <geom type="capsule" fromto="0 0 0 -0.132948591 0 0" size="0.06" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
+            <geom type="capsule" fromto="0 0 0 0.132948826 0 0" size="0.06" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
             <site name="Hips" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
             <body name="RightUpLeg" pos="-0.132948591 0 0">
                 <joint name="RightUpLeg" type="ball"/>
-                <geom type="capsule" fromto="0 0 0 0 -0.442894612 0" size="0.058" density="1000" rgba="0.3 0.5 0.8 1"/>
+                <geom type="capsule" fromto="0 0 0 0 -0.442894612 0" size="0.058" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                 <site name="RightUpLeg" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                 <body name="RightLeg" pos="0 -0.442894612 0">
                     <joint name="RightLeg" type="ball"/>
-                    <geom type="capsule" fromto="0 0 0 0 -0.454206447 0" size="0.059" density="1000" rgba="0.3 0.5 0.8 1"/>
+                    <geom type="capsule" fromto="0 0 0 0 -0.454206447 0" size="0.059" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                     <site name="RightLeg" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                     <body name="RightFoot" pos="0 -0.454206447 0">
                         <joint name="RightFoot" type="ball"/>
-                        <geom type="capsule" fromto="0 0 0 0 0 0.162767078" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                        <geom type="capsule" fromto="0 0 0 0 0 0.162767078" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                         <site name="RightFoot" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                         <body name="RightToeBase" pos="0 0 0.162767078">
                             <joint name="RightToeBase" type="ball"/>
-                            <geom type="capsule" fromto="0 0 0 0 0 0.074999437" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                            <geom type="capsule" fromto="0 0 0 0 0 0.074999437" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                             <site name="RightToeBase" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                             <body name="Site_5" pos="0 0 0.074999437">
                                 <site name="Site_5" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
@@ -43,19 +43,19 @@
             </body>
             <body name="LeftUpLeg" pos="0.132948826 0 0">
                 <joint name="LeftUpLeg" type="ball"/>
-                <geom type="capsule" fromto="0 0 0 0 -0.442894413 0" size="0.058" density="1000" rgba="0.3 0.5 0.8 1"/>
+                <geom type="capsule" fromto="0 0 0 0 -0.442894413 0" size="0.058" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                 <site name="LeftUpLeg" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                 <body name="LeftLeg" pos="0 -0.442894413 0">
                     <joint name="LeftLeg" type="ball"/>
-                    <geom type="capsule" fromto="0 0 0 0 -0.45420659 0" size="0.059" density="1000" rgba="0.3 0.5 0.8 1"/>
+                    <geom type="capsule" fromto="0 0 0 0 -0.45420659 0" size="0.059" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                     <site name="LeftLeg" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                     <body name="LeftFoot" pos="0 -0.45420659 0">
                         <joint name="LeftFoot" type="ball"/>
-                        <geom type="capsule" fromto="0 0 0 0 0 0.162767426" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                        <geom type="capsule" fromto="0 0 0 0 0 0.162767426" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                         <site name="LeftFoot" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                         <body name="LeftToeBase" pos="0 0 0.162767426">
                             <joint name="LeftToeBase" type="ball"/>
-                            <geom type="capsule" fromto="0 0 0 0 0 0.074999948" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                            <geom type="capsule" fromto="0 0 0 0 0 0.074999948" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                             <site name="LeftToeBase" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                             <body name="Site_10" pos="0 0 0.074999948">
                                 <site name="Site_10" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
@@ -66,19 +66,19 @@
             </body>
             <body name="Spine" pos="0 0.0001 0">
                 <joint name="Spine" type="ball"/>
-                <geom type="capsule" fromto="0 0 0 0 0.233383263 0" size="0.12" density="1000" rgba="0.3 0.5 0.8 1"/>
+                <geom type="capsule" fromto="0 0 0 0 0.233383263 0" size="0.12" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                 <site name="Spine" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                 <body name="Spine1" pos="0 0.233383263 0">
                     <joint name="Spine1" type="ball"/>
-                    <geom type="capsule" fromto="0 0 0 0 0.257077681 0" size="0.06" density="1000" rgba="0.3 0.5 0.8 1"/>
+                    <geom type="capsule" fromto="0 0 0 0 0.257077681 0" size="0.06" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                     <site name="Spine1" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                     <body name="Neck" pos="0 0.257077681 0">
                         <joint name="Neck" type="ball"/>
-                        <geom type="capsule" fromto="0 0 0 0 0.121134938 0" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                        <geom type="capsule" fromto="0 0 0 0 0.121134938 0" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                         <site name="Neck" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                         <body name="Head" pos="0 0.121134938 0">
                             <joint name="Head" type="ball"/>
-                            <geom type="sphere" pos="0 0.0575011135 0" size="0.1" density="1000" rgba="0.85 0.65 0.5 1"/>
+                            <geom type="sphere" pos="0 0.0575011135 0" size="0.1" density="1000" contype="2" conaffinity="1" rgba="0.85 0.65 0.5 1"/>
                             <site name="Head" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                             <body name="Site_15" pos="0 0.115002227 0">
                                 <site name="Site_15" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
@@ -87,23 +87,23 @@
                     </body>
                     <body name="LeftShoulder" pos="0 0.257077681 0">
                         <joint name="LeftShoulder" type="ball"/>
-                        <geom type="capsule" fromto="0 0 0 0 0.151034226 0" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                        <geom type="capsule" fromto="0 0 0 0 0.151034226 0" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                         <site name="LeftShoulder" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                         <body name="LeftArm" pos="0 0.151034226 0">
                             <joint name="LeftArm" type="ball"/>
-                            <geom type="capsule" fromto="0 0 0 0 0.278882773 0" size="0.036" density="1000" rgba="0.3 0.5 0.8 1"/>
+                            <geom type="capsule" fromto="0 0 0 0 0.278882773 0" size="0.036" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                             <site name="LeftArm" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                             <body name="LeftForeArm" pos="0 0.278882773 0">
                                 <joint name="LeftForeArm" type="ball"/>
-                                <geom type="capsule" fromto="0 0 0 0 0.251733451 0" size="0.033" density="1000" rgba="0.3 0.5 0.8 1"/>
+                                <geom type="capsule" fromto="0 0 0 0 0.251733451 0" size="0.033" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                                 <site name="LeftForeArm" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                                 <body name="LeftHand" pos="0 0.251733451 0">
                                     <joint name="LeftHand" type="ball"/>
-                                    <geom type="capsule" fromto="0 0 0 0 0.100000188 0" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                                    <geom type="capsule" fromto="0 0 0 0 0.100000188 0" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                                     <site name="LeftHand" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                                     <body name="LeftHandThumb" pos="0 0 0">
                                         <joint name="LeftHandThumb" type="ball"/>
-                                        <geom type="capsule" fromto="0 0 0 0 0 0.099999627" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                                        <geom type="capsule" fromto="0 0 0 0 0 0.099999627" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                                         <site name="LeftHandThumb" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                                         <body name="Site_21" pos="0 0 0.099999627">
                                             <site name="Site_21" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
@@ -121,23 +121,23 @@
                     </body>
                     <body name="RightShoulder" pos="0 0.257077681 0">
                         <joint name="RightShoulder" type="ball"/>
-                        <geom type="capsule" fromto="0 0 0 0 0.151031437 0" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                        <geom type="capsule" fromto="0 0 0 0 0.151031437 0" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                         <site name="RightShoulder" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                         <body name="RightArm" pos="0 0.151031437 0">
                             <joint name="RightArm" type="ball"/>
-                            <geom type="capsule" fromto="0 0 0 0 0.278892924 0" size="0.036" density="1000" rgba="0.3 0.5 0.8 1"/>
+                            <geom type="capsule" fromto="0 0 0 0 0.278892924 0" size="0.036" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                             <site name="RightArm" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                             <body name="RightForeArm" pos="0 0.278892924 0">
                                 <joint name="RightForeArm" type="ball"/>
-                                <geom type="capsule" fromto="0 0 0 0 0.25172868 0" size="0.033" density="1000" rgba="0.3 0.5 0.8 1"/>
+                                <geom type="capsule" fromto="0 0 0 0 0.25172868 0" size="0.033" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                                 <site name="RightForeArm" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                                 <body name="RightHand" pos="0 0.25172868 0">
                                     <joint name="RightHand" type="ball"/>
-                                    <geom type="capsule" fromto="0 0 0 0 0.137499922 0" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                                    <geom type="capsule" fromto="0 0 0 0 0.137499922 0" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                                     <site name="RightHand" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                                     <body name="RightHandThumb" pos="0 0 0">
                                         <joint name="RightHandThumb" type="ball"/>
-                                        <geom type="capsule" fromto="0 0 0 0 0 0.099999888" size="0.025" density="1000" rgba="0.3 0.5 0.8 1"/>
+                                        <geom type="capsule" fromto="0 0 0 0 0 0.099999888" size="0.025" density="1000" contype="2" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
                                         <site name="RightHandThumb" size="0.01" group="3" rgba="1 0.2 0.2 1"/>
                                         <body name="Site_29" pos="0 0 0.099999888">
                                             <site name="Site_29" size="0.01" group="3" rgba="1 0.2 0.2 1"/>

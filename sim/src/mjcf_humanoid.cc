@@ -75,6 +75,14 @@ void set(tinyxml2::XMLElement* e, const char* attr, const std::string& value) {
   e->SetAttribute(attr, value.c_str());
 }
 
+// Humanoid geoms touch the floor and anything with MuJoCo's default bits, but not each other:
+// the capsules overlap at every joint, and self-contacts would only cost solver time in replay.
+// (Collision happens if (contype_a & conaffinity_b) || (contype_b & conaffinity_a).)
+void set_collision_bits(tinyxml2::XMLElement* g) {
+  set(g, "contype", "2");
+  set(g, "conaffinity", "1");
+}
+
 struct Geometry {
   const Skeleton& s;
   std::vector<std::vector<int>> children;
@@ -261,6 +269,7 @@ std::string humanoid_mjcf(const Skeleton& s, const HumanoidOptions& opt) {
       set(g, "pos", vec(centre));
       set(g, "size", num(kHeadRadius));
       set(g, "density", density);
+      set_collision_bits(g);
       set(g, "rgba", "0.85 0.65 0.5 1");
       ++geoms;
     }
@@ -270,6 +279,7 @@ std::string humanoid_mjcf(const Skeleton& s, const HumanoidOptions& opt) {
       set(g, "fromto", "0 0 0 " + vec(s.offsets[c]));
       set(g, "size", num(geo.bone_radius(c)));
       set(g, "density", density);
+      set_collision_bits(g);
       set(g, "rgba", "0.3 0.5 0.8 1");
       ++geoms;
     }
@@ -278,6 +288,7 @@ std::string humanoid_mjcf(const Skeleton& s, const HumanoidOptions& opt) {
       set(g, "type", "sphere");
       set(g, "size", num(kMassSphereRadius));
       set(g, "density", density);
+      set_collision_bits(g);
       set(g, "rgba", "0.3 0.5 0.8 1");
     }
     tinyxml2::XMLElement* site = child(b, "site");

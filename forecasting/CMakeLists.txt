@@ -9,6 +9,8 @@ add_library(motron_forecasting
   src/checkpoint.cc
   src/train_rng.cc
   src/training_batch.cc
+  src/model_params.cc
+  src/network.cc
 )
 target_include_directories(motron_forecasting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_forecasting PUBLIC Eigen3::Eigen)

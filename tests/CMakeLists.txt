@@ -16,6 +16,14 @@ motron_add_test(test_forecasting_core
   SOURCES forecasting/test_quat.cc forecasting/test_skeleton.cc
   LIBS motron_forecasting)
 
+# Motron network: layer reductions, parameter counts, float/double, forecast API; gradient checks.
+motron_add_test(test_network
+  SOURCES forecasting/test_network.cc
+  LIBS motron_forecasting)
+motron_add_test(test_network_grad
+  SOURCES forecasting/test_network_grad.cc
+  LIBS motron_forecasting)
+
 motron_add_test(test_training_adamw
   SOURCES training/test_adamw.cc
   LIBS motron_forecasting)

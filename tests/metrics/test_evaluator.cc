@@ -117,7 +117,7 @@ TEST(Evaluator, BaselineErrorsOnASpinningChain) {
 
 // A mixture-like forecaster whose modes are the truth (least likely), zero velocity (most likely)
 // and the truth rotated further (middle).
-class FakeMixture : public Forecaster {
+class FakeMixture : public PoseForecaster {
  public:
   explicit FakeMixture(const Clip& c) : clip_(c) {}
   std::string name() const override { return "fake"; }

@@ -79,8 +79,9 @@ void score_samples(const Skeleton& skel, const std::vector<PoseSequence>& sample
 }  // namespace
 
 void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<EvalWindow>& windows,
-                      const std::vector<const Forecaster*>& forecasters, const EvalOptions& options,
-                      MetricTable* table, const EvalProgress& progress) {
+                      const std::vector<const PoseForecaster*>& forecasters,
+                      const EvalOptions& options, MetricTable* table,
+                      const EvalProgress& progress) {
   const int T = options.steps;
   if (T < 1) throw Error("evaluate: the horizon must be at least one step");
   if (options.samples == 1) throw Error("evaluate: --samples needs at least 2 samples");
@@ -94,7 +95,7 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
     const Clip& clip = *clips[win.clip];
     const Skeleton& skel = clip.skeleton;
     const PoseSequence truth = slice_clip(clip, win.present + 1, T);
-    for (const Forecaster* f : forecasters) {
+    for (const PoseForecaster* f : forecasters) {
       const int H = f->history_frames();
       const Forecast fc = f->predict(slice_clip(clip, win.present - H + 1, H), T);
       const PointErrors pe = point_errors(skel, fc.point, truth);

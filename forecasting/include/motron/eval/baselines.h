@@ -1,4 +1,4 @@
-// Deterministic baselines of the forecasting literature, behind the Forecaster interface.
+// Deterministic baselines of the forecasting literature, behind the PoseForecaster interface.
 #pragma once
 
 #include "motron/eval/forecaster.h"
@@ -6,7 +6,7 @@
 namespace motron {
 
 // Repeats the last observed pose (and root position) for every step.
-class ZeroVelocityForecaster : public Forecaster {
+class ZeroVelocityForecaster : public PoseForecaster {
  public:
   std::string name() const override { return "zero_velocity"; }
   int history_frames() const override { return 1; }
@@ -15,7 +15,7 @@ class ZeroVelocityForecaster : public Forecaster {
 
 // Constant angular velocity per joint: dq = q_{H-1} (x) q_{H-2}*, then q_t = dq (x) q_{t-1}
 // (the left-multiplied increment of spec 1.2), and the root moves at its last velocity.
-class ConstantVelocityForecaster : public Forecaster {
+class ConstantVelocityForecaster : public PoseForecaster {
  public:
   std::string name() const override { return "constant_velocity"; }
   int history_frames() const override { return 2; }

@@ -34,8 +34,9 @@ using EvalProgress = std::function<void(size_t, size_t)>;
 
 // Every window must leave room for each forecaster's history and the T steps in its clip.
 void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<EvalWindow>& windows,
-                      const std::vector<const Forecaster*>& forecasters, const EvalOptions& options,
-                      MetricTable* table, const EvalProgress& progress = {});
+                      const std::vector<const PoseForecaster*>& forecasters,
+                      const EvalOptions& options, MetricTable* table,
+                      const EvalProgress& progress = {});
 
 // Per-step MAE-L2 (radians) and MPJPE (mm) of a predicted sequence against the truth; the
 // prediction's static joints are set to the identity on a copy.

@@ -51,9 +51,9 @@ struct Forecast {
   std::shared_ptr<const ForecastDistribution> distribution;  // null for deterministic methods
 };
 
-class Forecaster {
+class PoseForecaster {
  public:
-  virtual ~Forecaster() = default;
+  virtual ~PoseForecaster() = default;
   // Name of the forecaster; also the method name of its distribution metrics ("motron").
   virtual std::string name() const = 0;
   // Method name of the point estimate ("zero_velocity", "wmean").

@@ -3,6 +3,8 @@
 add_library(motron_forecasting
   src/skeleton.cc
   src/clip.cc
+  src/clip_ops.cc
+  src/clip_io.cc
   src/mixture_loss.cc
   src/adamw.cc
   src/config_fields.cc

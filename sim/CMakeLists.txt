@@ -1,6 +1,10 @@
 # Importers, MJCF generation, MuJoCo replay, occlusion and robots. Depends on MuJoCo.
 add_library(motron_sim
   src/mujoco_util.cc
+  src/file_reader.cc
+  src/import_bvh.cc
+  src/import_h36m.cc
+  src/import_clip.cc
   src/mjcf_humanoid.cc
   src/replay.cc
 )

@@ -68,3 +68,24 @@ foreach(render_test test_render_io test_render_scene)
     MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${render_test} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS no_sanitize)
 endforeach()
+
+motron_add_test(test_sim_import_bvh
+  SOURCES sim/test_import_bvh.cc
+  LIBS motron_sim)
+
+motron_add_test(test_sim_import_h36m
+  SOURCES sim/test_import_h36m.cc
+  LIBS motron_sim)
+
+motron_add_test(test_sim_import_malformed
+  SOURCES sim/test_import_malformed.cc
+  LIBS motron_sim ZLIB::ZLIB)
+
+# Imports every file of ../shared/data (about a minute): not under the sanitizers.
+add_executable(test_sim_import_all sim/test_import_all.cc)
+target_link_libraries(test_sim_import_all PRIVATE motron_sim GTest::gtest_main)
+target_compile_definitions(test_sim_import_all PRIVATE
+  MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}"
+  MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
+gtest_discover_tests(test_sim_import_all DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 LABELS no_sanitize)

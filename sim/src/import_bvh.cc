@@ -1,0 +1,235 @@
+// BVH import through assimp (5.2.5 BVHLoader). What assimp does, checked against its source and
+// proven by tests/sim/test_import_bvh.cc with an independent parse of a Bandai file:
+//  * rotation channels are composed in the order they are listed, as intrinsic rotations:
+//    "Zrotation Xrotation Yrotation" gives R = Rz(z) * Rx(x) * Ry(y) (degrees);
+//  * a joint with 6 channels gets one position key per frame holding the position channels;
+//    the key REPLACES the OFFSET (it is the node's whole local translation), it is not added;
+//  * values are parsed as 32-bit floats.
+// A node's local transform is therefore T(position key) * R(rotation key).
+#include <assimp/config.h>
+#include <assimp/scene.h>
+#include <assimp/Importer.hpp>
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "motron/error.h"
+#include "motron/sim/file_reader.h"
+#include "motron/sim/mocap_import.h"
+
+namespace motron::sim {
+
+namespace {
+
+// Non-root position channels must be constant: a skeleton has fixed bone offsets. Deviations
+// below this (centimetres, the BVH unit here) are float noise and averaged away; larger ones
+// mean stretchy bones, which the Skeleton cannot represent, so the file is refused.
+constexpr double kMaxOffsetVariationCm = 0.5;
+
+struct BvhNode {
+  const aiNode* node = nullptr;
+  const aiNodeAnim* anim = nullptr;  // nullptr for end sites
+  int parent = -1;                   // index into the node list
+  std::vector<int> children;
+};
+
+Vec3d to_vec(const aiVector3D& v) {
+  return Vec3d(v.x, v.y, v.z);
+}
+
+Quatd to_quat(const aiQuaternion& q) {
+  Quatd r(q.w, q.x, q.y, q.z);
+  return r / r.norm();
+}
+
+// Local rotation and translation of a node at a frame (assimp keys, constant tracks allowed).
+void local_transform(const BvhNode& n, int frame, Quatd* rot, Vec3d* pos) {
+  if (!n.anim) {
+    const aiMatrix4x4& m = n.node->mTransformation;
+    *pos = Vec3d(m.a4, m.b4, m.c4);
+    *rot = quat_identity<double>();
+    return;
+  }
+  const unsigned np = n.anim->mNumPositionKeys, nr = n.anim->mNumRotationKeys;
+  *pos = to_vec(n.anim->mPositionKeys[np == 1 ? 0 : frame].mValue);
+  *rot = to_quat(n.anim->mRotationKeys[nr == 1 ? 0 : frame].mValue);
+}
+
+bool is_end_site(const BvhNode& n) {
+  return n.anim == nullptr && n.children.empty() &&
+         std::string(n.node->mName.C_Str()).rfind("EndSite_", 0) == 0;
+}
+
+// assimp names the in-memory file "$$$___magic___$$$.bvh"; put the real path in its message.
+std::string assimp_message(const std::string& msg) {
+  std::string m = msg;
+  const std::string magic = "$$$___magic___$$$.bvh";
+  const size_t at = m.find(magic);
+  if (at != std::string::npos) m.erase(at, magic.size());
+  if (m.rfind(":", 0) == 0) m = "line " + m.substr(1);
+  return m;
+}
+
+}  // namespace
+
+Clip import_bvh_text(const std::string& text, const std::string& path) {
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
+  const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "bvh");
+  if (!scene)
+    throw file_error(path, 0, "BVH parse error: " + assimp_message(importer.GetErrorString()));
+  if (!scene->mRootNode || scene->mNumAnimations != 1)
+    throw file_error(path, 0, "BVH has no hierarchy or no motion");
+  const aiAnimation* anim = scene->mAnimations[0];
+
+  // Flatten the node tree in pre-order (parents before children).
+  std::vector<BvhNode> nodes;
+  std::function<void(const aiNode*, int)> visit = [&](const aiNode* n, int parent) {
+    BvhNode b;
+    b.node = n;
+    b.parent = parent;
+    for (unsigned c = 0; c < anim->mNumChannels; ++c)
+      if (anim->mChannels[c]->mNodeName == n->mName) b.anim = anim->mChannels[c];
+    const int self = static_cast<int>(nodes.size());
+    nodes.push_back(b);
+    if (parent >= 0) nodes[parent].children.push_back(self);
+    for (unsigned c = 0; c < n->mNumChildren; ++c) visit(n->mChildren[c], self);
+  };
+  visit(scene->mRootNode, -1);
+
+  int frames = -1;
+  for (const BvhNode& n : nodes) {
+    if (!n.anim) continue;
+    const int nr = static_cast<int>(n.anim->mNumRotationKeys);
+    const int np = static_cast<int>(n.anim->mNumPositionKeys);
+    if (frames < 0) frames = nr;
+    if (nr != frames || (np != 1 && np != frames))
+      throw file_error(path, 0,
+                       "BVH joint '" + std::string(n.node->mName.C_Str()) +
+                           "' has an inconsistent number of keys");
+  }
+  if (frames <= 0) throw file_error(path, 0, "BVH has no motion frames");
+
+  // The clip root: descend from the BVH root through joints with a single child joint (such as
+  // Bandai's joint_Root above Hips) to the first joint where the body branches. The joints above
+  // it are folded into the root's world transform. A chain that never branches keeps its root.
+  auto joint_children = [&](int i) {
+    std::vector<int> out;
+    for (int c : nodes[i].children)
+      if (!is_end_site(nodes[c])) out.push_back(c);
+    return out;
+  };
+  int root = 0;
+  std::vector<int> above_root;
+  for (int i = 0;;) {
+    const std::vector<int> jc = joint_children(i);
+    if (jc.size() != 1) {
+      root = i;
+      break;
+    }
+    above_root.push_back(i);
+    i = jc[0];
+    if (joint_children(i).empty()) {  // unbranched chain
+      root = 0;
+      above_root.clear();
+      break;
+    }
+  }
+
+  // Select the clip's joints: the root's subtree, minus end sites with zero offset.
+  std::vector<int> selected;  // node index per clip joint
+  std::vector<int> clip_index(nodes.size(), -1);
+  std::function<void(int)> select = [&](int i) {
+    const BvhNode& n = nodes[i];
+    if (is_end_site(n)) {
+      const aiMatrix4x4& m = n.node->mTransformation;
+      if (Vec3d(m.a4, m.b4, m.c4).norm() == 0.0) return;
+    }
+    clip_index[i] = static_cast<int>(selected.size());
+    selected.push_back(i);
+    for (int c : n.children) select(c);
+  };
+  select(root);
+
+  constexpr double kCm = 0.01;
+  Clip clip;
+  clip.source = path;
+  const double tps = anim->mTicksPerSecond;
+  if (!(tps > 0) || !std::isfinite(tps))
+    throw file_error(path, 0, "BVH frame time must be positive");
+  // "Frame Time: 0.0333333" is 30 Hz written with 6 digits; snap to the integer rate.
+  clip.fps = std::abs(tps - std::round(tps)) < 1e-3 * tps ? std::round(tps) : tps;
+  const std::string root_name = nodes[0].node->mName.C_Str();
+  clip.skeleton.name = root_name == "joint_Root" ? "bandai" : "bvh";
+  Skeleton& sk = clip.skeleton;
+  const int J = static_cast<int>(selected.size());
+  for (int k = 0; k < J; ++k) {
+    const BvhNode& n = nodes[selected[k]];
+    sk.joints.push_back(n.node->mName.C_Str());
+    sk.parents.push_back(k == 0 ? -1 : clip_index[n.parent]);
+    sk.is_static.push_back(n.anim == nullptr);
+    Vec3d offset = Vec3d::Zero();
+    if (k > 0) {
+      // Offset = the joint's (constant) position channels, or its OFFSET without them.
+      Vec3d lo = Vec3d::Constant(1e300), hi = Vec3d::Constant(-1e300), sum = Vec3d::Zero();
+      Quatd r;
+      Vec3d p;
+      for (int f = 0; f < frames; ++f) {
+        local_transform(n, f, &r, &p);
+        if (!p.allFinite())
+          throw file_error(path, 0,
+                           "BVH joint '" + sk.joints.back() +
+                               "': non-finite position channel at frame " + std::to_string(f));
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+        sum += p;
+      }
+      const double spread = (hi - lo).maxCoeff();
+      if (!(spread <= kMaxOffsetVariationCm))
+        throw file_error(path, 0,
+                         "BVH joint '" + sk.joints.back() + "': position channels vary by " +
+                             std::to_string(spread) +
+                             " cm over the clip; only a constant bone offset is supported");
+      offset = sum / frames * kCm;
+    }
+    sk.offsets.push_back(offset);
+  }
+  sk.infer_mirror_from_names();
+
+  clip.resize(frames);
+  const Mat3d A = y_up_to_z_up();
+  const Quatd qA = quat_from_matrix(A);
+  for (int f = 0; f < frames; ++f) {
+    // Root world transform in the BVH frame: every joint above the root, then the root itself.
+    Quatd wr = quat_identity<double>();
+    Vec3d wp = Vec3d::Zero();
+    std::vector<int> chain = above_root;
+    chain.push_back(root);
+    for (int i : chain) {
+      Quatd r;
+      Vec3d p;
+      local_transform(nodes[i], f, &r, &p);
+      wp += quat_rotate(wr, p);
+      wr = quat_normalized<double>(quat_mul(wr, r));
+    }
+    clip.root_translation[f] = A * wp * kCm;
+    clip.rotation(f, 0) = quat_normalized<double>(quat_mul(qA, wr));
+    for (int k = 1; k < J; ++k) {
+      Quatd r;
+      Vec3d p;
+      local_transform(nodes[selected[k]], f, &r, &p);
+      clip.rotation(f, k) = r;
+    }
+  }
+  clip.enforce_sign_continuity();
+  clip.validate();  // its messages start with clip.source, the path
+  return clip;
+}
+
+Clip import_bvh(const std::string& path) {
+  return import_bvh_text(read_file_contents(path), path);
+}
+
+}  // namespace motron::sim

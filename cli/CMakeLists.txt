@@ -4,10 +4,19 @@ add_library(motron_cli_config config_yaml.cc)
 target_include_directories(motron_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motron_cli_config PUBLIC motron_forecasting PRIVATE yaml-cpp)
 
+# The training run behind `motron-sim train` (data loading needs motron_sim); a library so that
+# the resume and smoke tests can call it.
+add_library(motron_cli_train train_run.cc)
+target_link_libraries(motron_cli_train PUBLIC motron_cli_config motron_sim Threads::Threads)
+
 # The motron-sim program: one verb per file, each registering its subcommand.
 add_executable(motron-sim
   main.cc
+  verb_train.cc
+  verb_model_info.cc
+  aligned_new.cc
 )
 target_link_libraries(motron-sim PRIVATE motron_sim motron_forecasting CLI11::CLI11)
+target_link_libraries(motron-sim PRIVATE motron_cli_train)
 # ./build/motron-sim, where the README says it is.
 set_target_properties(motron-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   CLI::App app{"motron-sim: MuJoCo simulation and data augmentation for Motron motion forecasting"};
   app.require_subcommand(1);
   motron::cli::add_version_verb(app);
+  motron::cli::add_train_verb(app);
+  motron::cli::add_model_info_verb(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,5 +8,7 @@ namespace motron::cli {
 
 // Registration functions, one per verb file.
 void add_version_verb(CLI::App& app);
+void add_train_verb(CLI::App& app);       // verb_train.cc
+void add_model_info_verb(CLI::App& app);  // verb_model_info.cc
 
 }  // namespace motron::cli

@@ -1,4 +1,5 @@
-# A very small Motron for tests and CI smoke training on the shipped demo clips (assets/mocap).
+# A very small Motron for tests and CI smoke training on the shipped demo clips (assets/mocap,
+# Bandai-Namco Research Motiondataset, see assets/mocap/README.md).
 # Seconds per iteration on one core; not a useful forecaster.
 model:
   skeleton: from-data     # the hierarchy of the first training clip
@@ -13,8 +14,11 @@ model:
   position: true
 
 train:
-  train_data: [../assets/mocap]
-  val_data: [../assets/mocap]
+  # Bandai set 1 clips only: the set-2 walk clip has another hierarchy (21 joints, not 26).
+  train_data:
+    - ../assets/mocap/dataset-1_bow_normal_001.bvh.gz
+    - ../assets/mocap/dataset-1_bye_normal_001.bvh.gz
+  val_data: [../assets/mocap/dataset-1_bye_normal_001.bvh.gz]
   batch_size: 8
   iterations: 30
   learning_rate: 1.0e-2

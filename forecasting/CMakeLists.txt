@@ -11,6 +11,8 @@ add_library(motron_forecasting
   src/checkpoint.cc
   src/train_rng.cc
   src/training_batch.cc
+  src/model_setup.cc
+  src/trainer.cc
   src/model_params.cc
   src/network.cc
 )

@@ -7,6 +7,7 @@ add_library(motron_sim
   src/import_clip.cc
   src/mjcf_humanoid.cc
   src/replay.cc
+  src/training_data.cc
 )
 target_include_directories(motron_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_sim PUBLIC motron_forecasting mujoco::mujoco

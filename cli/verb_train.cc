@@ -1,0 +1,58 @@
+// motron-sim train CONFIG.yaml [--resume CKPT] [--iterations N] [--out DIR] [--threads N]
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "train_run.h"
+#include "verbs.h"
+
+namespace motron::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop.store(true);
+  // A second Ctrl-C ends the program at once.
+  std::signal(sig, SIG_DFL);
+}
+
+}  // namespace
+
+void add_train_verb(CLI::App& app) {
+  auto opt = std::make_shared<TrainRunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Train a Motron model from a YAML configuration (sections model: and train:). Writes "
+      "OUT/ckpt_NNNNNN.bin every train.checkpoint_every iterations, OUT/ckpt_last.bin and "
+      "OUT/ckpt_best.bin (lowest validation loss). Ctrl-C/SIGTERM finishes the current "
+      "iteration, writes a checkpoint and exits; --resume continues bit-identically (same "
+      "thread count).");
+  cmd->add_option("config", opt->config_path, "Configuration file (configs/*.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--resume", opt->resume, "Checkpoint to continue from")->check(CLI::ExistingFile);
+  cmd->add_option("--iterations", opt->iterations,
+                  "Stop after this iteration (total, counting resumed ones); default "
+                  "train.iterations")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", opt->out_dir, "Output folder (default train.out_dir)");
+  cmd->add_option("--threads", opt->threads, "Worker threads (default train.threads)")
+      ->check(CLI::Range(1, 256));
+  cmd->callback([opt] {
+    g_stop.store(false);
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    TrainRunOptions o = *opt;
+    o.log = &std::cout;
+    o.stop = &g_stop;
+    const TrainRunResult r = run_training(o);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    std::cout << (r.stopped ? "interrupted" : "done") << " at iteration " << r.end_iteration
+              << "; last checkpoint " << r.last_checkpoint << "\n";
+  });
+}
+
+}  // namespace motron::cli

@@ -1,0 +1,88 @@
+// The Motron training loop without I/O (spec 4.4, 6, 12): batch sampling, a data-parallel
+// forward/backward over `threads` std::threads (each with its own network workspace and gradient
+// buffer), a fixed-order gradient sum (identical results for a given seed and thread count), the
+// loss scale, global-norm clipping and AdamW-amsgrad. Checkpoints capture the complete state, so
+// restore() + step() continues bit-identically to an uninterrupted run with the same threads.
+// Data loading, progress output and signals are the CLI's (cli/train_run.h).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "motron/model/adamw.h"
+#include "motron/model/checkpoint.h"
+#include "motron/model/config.h"
+#include "motron/model/network.h"
+#include "motron/model/params.h"
+#include "motron/model/training_batch.h"
+#include "motron/skeleton.h"
+
+namespace motron {
+
+struct StepResult {
+  double loss = 0;       // L of spec 4.4 on this batch (before the 1e-3 scale)
+  double grad_norm = 0;  // global norm of the scaled gradient before clipping
+  int horizon = 0;       // T' of this batch
+};
+
+class Trainer {
+ public:
+  // `train` and `val` (may be null or empty) must outlive the trainer. The network is
+  // initialised from config.seed (spec 2.3/2.4).
+  Trainer(const ModelConfig& model, const TrainConfig& config, const Skeleton& skeleton,
+          const SequenceSet* train, const SequenceSet* val);
+  ~Trainer();
+
+  // One iteration on the next batch.
+  StepResult step();
+  // One iteration on a given batch (benchmarks); does not touch the sampler.
+  StepResult step_on(const TrainingBatch& batch);
+  // Loss L on one batch, forward only, full horizon of the batch.
+  double batch_loss(const TrainingBatch& batch);
+  // Mean L over the fixed validation batches; NaN if there are none.
+  double validate();
+  // Records a validation result; returns true if it is the best so far.
+  bool record_validation(double loss);
+
+  int64_t iteration() const { return iteration_; }
+  int64_t num_windows() const { return sampler_->num_windows(); }
+  int num_validation_batches() const { return static_cast<int>(val_batches_.size()); }
+  double best_val_loss() const { return best_val_; }
+  int64_t best_iteration() const { return best_iteration_; }
+  double elapsed_seconds() const { return elapsed_; }
+  void add_elapsed(double s) { elapsed_ += s; }
+
+  const Model<float>& model() const { return model_; }
+  Model<float>& model() { return model_; }
+  const AdamW& optimizer() const { return opt_; }
+
+  Checkpoint make_checkpoint(bool with_training_state) const;
+  // Restores parameters (and the training state if present) from a checkpoint of the same
+  // model configuration and skeleton; throws motron::Error naming `path` otherwise, or if the
+  // training data no longer has the same number of windows.
+  void restore(const Checkpoint& ckpt, const std::string& path);
+
+ private:
+  struct ThreadWork;
+  double run_batch(const TrainingBatch& batch, bool with_grad);
+
+  ModelConfig mcfg_;
+  TrainConfig tcfg_;
+  Skeleton skeleton_;
+  Model<float> model_;
+  AdamW opt_;
+  GraphCache<float> gc_;
+  std::unique_ptr<BatchSampler> sampler_;
+  std::vector<TrainingBatch> val_batches_;
+  std::vector<std::unique_ptr<ThreadWork>> work_;
+  std::vector<float> grad_;
+  TrainingBatch batch_;
+  int64_t iteration_ = 0;
+  double best_val_;
+  int64_t best_iteration_ = -1;
+  double elapsed_ = 0;
+};
+
+}  // namespace motron

@@ -1,0 +1,161 @@
+// End-to-end training on the shipped demo clips (configs/tiny.yaml): the loss goes down,
+// resuming is bit-identical to an uninterrupted run, a stop request leaves a resumable
+// checkpoint; and the parameter counts model-info prints for the shipped configs.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "../test_util.h"
+#include "config_yaml.h"
+#include "motron/error.h"
+#include "motron/model/checkpoint.h"
+#include "motron/model/model_setup.h"
+#include "motron/model/params.h"
+#include "train_run.h"
+
+namespace motron::cli {
+namespace {
+
+const std::string kTiny = test::source_path("configs/tiny.yaml");
+
+TrainRunResult train_tiny(const std::string& out, long iterations, const std::string& resume = "",
+                          const std::atomic<bool>* stop = nullptr) {
+  TrainRunOptions o;
+  o.config_path = kTiny;
+  o.out_dir = out;
+  o.iterations = iterations;
+  o.resume = resume;
+  o.stop = stop;
+  return run_training(o);
+}
+
+TEST(TrainRun, TinyConfigLossIsFiniteAndDecreases) {
+  const std::string dir = test::scratch_dir("train_smoke");
+  const TrainRunResult r = train_tiny(dir, 30);
+  ASSERT_EQ(r.losses.size(), 30u);
+  for (double l : r.losses) EXPECT_TRUE(std::isfinite(l));
+  // The training loss depends on the random horizon T' (a sum over steps), so compare means;
+  // the validation loss (fixed batches, full horizon) must drop clearly.
+  double first = 0, last = 0;
+  for (int i = 0; i < 5; ++i) first += r.losses[i] / 5, last += r.losses[25 + i] / 5;
+  EXPECT_LT(last, first);
+  ASSERT_EQ(r.val_losses.size(), 3u);  // iterations 10, 20, 30
+  EXPECT_LT(r.val_losses.back(), r.val_losses.front() - 1.0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ckpt_000010.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ckpt_000030.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ckpt_best.bin"));
+  const Checkpoint best = load_checkpoint(dir + "/ckpt_best.bin");
+  EXPECT_EQ(best.training.best_val_loss, r.best_val_loss);
+  const Checkpoint last_ck = load_checkpoint(dir + "/ckpt_last.bin");
+  EXPECT_EQ(last_ck.training.iteration, 30);
+  EXPECT_EQ(last_ck.training.optimizer.step, 30);
+}
+
+TEST(TrainRun, ResumeIsBitIdentical) {
+  const std::string a = test::scratch_dir("train_resume_a");
+  const std::string b = test::scratch_dir("train_resume_b");
+  const TrainRunResult straight = train_tiny(a, 6);
+  const TrainRunResult first = train_tiny(b, 3);
+  EXPECT_EQ(first.end_iteration, 3);
+  std::filesystem::copy_file(b + "/ckpt_last.bin", b + "/at3.bin");
+  const TrainRunResult second = train_tiny(b, 6, b + "/at3.bin");
+  EXPECT_EQ(second.start_iteration, 3);
+  EXPECT_EQ(second.end_iteration, 6);
+  ASSERT_EQ(straight.losses.size(), 6u);
+  ASSERT_EQ(second.losses.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(straight.losses[i], first.losses[i]);
+    EXPECT_EQ(straight.losses[3 + i], second.losses[i]);
+  }
+  const Checkpoint x = load_checkpoint(a + "/ckpt_last.bin");
+  const Checkpoint y = load_checkpoint(b + "/ckpt_last.bin");
+  ASSERT_EQ(x.params.size(), y.params.size());
+  for (size_t i = 0; i < x.params.size(); ++i) {
+    ASSERT_EQ(x.params[i].data.size(), y.params[i].data.size());
+    EXPECT_EQ(
+        std::memcmp(x.params[i].data.data(), y.params[i].data.data(), 4 * x.params[i].data.size()),
+        0)
+        << x.params[i].name;
+  }
+  EXPECT_EQ(x.training.optimizer.v_max, y.training.optimizer.v_max);
+  EXPECT_EQ(x.training.rng_state, y.training.rng_state);
+  EXPECT_EQ(x.training.cursor, y.training.cursor);
+  // And training actually changed the parameters.
+  const Checkpoint z = load_checkpoint(b + "/at3.bin");
+  EXPECT_EQ(z.training.iteration, 3);
+  EXPECT_NE(
+      std::memcmp(z.params[0].data.data(), x.params[0].data.data(), 4 * x.params[0].data.size()),
+      0);
+}
+
+TEST(TrainRun, StopRequestWritesAResumableCheckpoint) {
+  const std::string dir = test::scratch_dir("train_stop");
+  std::atomic<bool> stop{true};  // already requested: stop after the first iteration
+  const TrainRunResult r = train_tiny(dir, 30, "", &stop);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_EQ(r.end_iteration, 1);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ckpt_000001.bin"));
+  const Checkpoint c = load_checkpoint(dir + "/ckpt_last.bin");
+  EXPECT_EQ(c.training.iteration, 1);
+  EXPECT_TRUE(c.has_training_state);
+}
+
+TEST(TrainRun, ResumeWithAnotherModelIsRefused) {
+  const std::string dir = test::scratch_dir("train_wrong");
+  train_tiny(dir, 1);
+  Checkpoint c = load_checkpoint(dir + "/ckpt_last.bin");
+  c.model.history = 9;
+  save_checkpoint(dir + "/other.bin", c);
+  try {
+    train_tiny(dir, 2, dir + "/other.bin");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("model.history"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("other.bin"), std::string::npos) << e.what();
+  }
+  c = load_checkpoint(dir + "/ckpt_last.bin");
+  c.skeleton = h36m_skeleton();
+  save_checkpoint(dir + "/skel.bin", c);
+  try {
+    train_tiny(dir, 2, dir + "/skel.bin");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("wrong skeleton"), std::string::npos) << e.what();
+  }
+}
+
+size_t config_parameter_count(const std::string& name) {
+  const ConfigFile cfg = load_config_yaml(test::source_path("configs/" + name));
+  return ParamLayout(net_shape(cfg.model, config_skeleton(cfg))).total;
+}
+
+TEST(ModelInfo, ShippedConfigParameterCountsMatchTheSpec) {
+  EXPECT_EQ(config_parameter_count("h36m.yaml"), 1651836u);
+  EXPECT_EQ(config_parameter_count("h36m_gen.yaml"), 1789558u);
+  EXPECT_EQ(config_parameter_count("amass.yaml"), 3192450u);
+  EXPECT_EQ(config_parameter_count("sim_h36m.yaml"), 1927298u);  // spec 13.6 table
+}
+
+TEST(ModelInfo, ProgramPrintsTheH36mCount) {
+  const std::string exe = std::string(MOTRON_BINARY_DIR) + "/motron-sim";
+  if (!std::filesystem::exists(exe)) GTEST_SKIP() << "motron-sim not built";
+  const std::string out = test::scratch_dir("model_info") + "/out.txt";
+  const std::string cmd =
+      exe + " model-info " + test::source_path("configs/h36m.yaml") + " > " + out + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("trainable parameters: 1,651,836"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("20 nodes"), std::string::npos);
+  EXPECT_NE(ss.str().find("12 types"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace motron::cli

@@ -6,6 +6,7 @@ add_library(motron_forecasting
   src/clip_ops.cc
   src/clip_io.cc
   src/mixture_loss.cc
+  src/distribution.cc
   src/adamw.cc
   src/config_fields.cc
   src/checkpoint.cc

@@ -52,6 +52,10 @@ motron_add_test(test_mixture_loss
   SOURCES forecasting/test_mixture_loss.cc
   LIBS motron_forecasting)
 
+motron_add_test(test_distribution
+  SOURCES forecasting/test_distribution.cc
+  LIBS motron_forecasting)
+
 motron_add_test(test_metrics
   SOURCES metrics/test_pose_metrics.cc metrics/test_sample_metrics.cc metrics/test_windows.cc
     metrics/test_evaluator.cc

@@ -2,3 +2,8 @@
 
 add_executable(bench_loss bench_loss.cc)
 target_link_libraries(bench_loss PRIVATE benchmark::benchmark motron_forecasting)
+
+add_executable(bench_replay bench_replay.cc)
+target_link_libraries(bench_replay PRIVATE benchmark::benchmark motron_sim)
+target_compile_definitions(bench_replay PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}")

@@ -12,6 +12,10 @@ target_link_libraries(motron_cli_train PUBLIC motron_cli_config motron_sim Threa
 # The motron-sim program: one verb per file, each registering its subcommand.
 add_executable(motron-sim
   main.cc
+  replay_common.cc
+  verb_humanoid.cc
+  verb_replay.cc
+  verb_demo.cc
   verb_train.cc
   verb_model_info.cc
   aligned_new.cc
@@ -20,3 +24,5 @@ target_link_libraries(motron-sim PRIVATE motron_sim motron_forecasting CLI11::CL
 target_link_libraries(motron-sim PRIVATE motron_cli_train)
 # ./build/motron-sim, where the README says it is.
 set_target_properties(motron-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Where humanoid_models/ and assets/ are found (overridable with $MOTRON_SOURCE_DIR).
+target_compile_definitions(motron-sim PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -8,6 +8,9 @@ namespace motron::cli {
 
 // Registration functions, one per verb file.
 void add_version_verb(CLI::App& app);
+void add_humanoid_verb(CLI::App& app);  // verb_humanoid.cc
+void add_replay_verb(CLI::App& app);    // verb_replay.cc
+void add_demo_verb(CLI::App& app);      // verb_demo.cc
 void add_train_verb(CLI::App& app);       // verb_train.cc
 void add_model_info_verb(CLI::App& app);  // verb_model_info.cc
 

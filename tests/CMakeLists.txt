@@ -97,3 +97,7 @@ target_compile_definitions(test_sim_import_all PRIVATE
   MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
 gtest_discover_tests(test_sim_import_all DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 900 LABELS no_sanitize)
+
+# Runs build-*/motron-sim itself.
+motron_add_test(test_cli_replay SOURCES cli/test_cli_replay.cc)
+add_dependencies(test_cli_replay motron-sim)

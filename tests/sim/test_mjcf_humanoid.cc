@@ -7,6 +7,7 @@
 #include "../test_util.h"
 #include "motron/error.h"
 #include "motron/sim/mjcf_humanoid.h"
+#include "motron/sim/mocap_import.h"
 #include "motron/sim/mujoco_util.h"
 
 namespace motron::sim {
@@ -101,6 +102,45 @@ TEST(HumanoidModels, CommittedH36mModelIsUpToDate) {
   const std::string path = test::source_path("humanoid_models/h36m.xml");
   EXPECT_TRUE(read_file(path) == humanoid_mjcf(h36m_skeleton()))
       << path << " is stale; regenerate with: build/motron-sim humanoid h36m --out " << path;
+}
+
+// Bandai: one hierarchy for 1618 of the 1629 clips (zero-offset end sites, dropped on import:
+// 21 joints, bandai.xml) and one for 11 set-1 clips whose end sites have non-zero offsets (kept
+// as static joints: 26 joints, bandai_end_sites.xml). Both are regenerated from shipped clips.
+void expect_model_up_to_date(const std::string& model, const std::string& clip_rel) {
+  const std::string path = test::source_path("humanoid_models/" + model);
+  const std::string clip = test::source_path(clip_rel);
+  const Skeleton s = import_bvh(clip).skeleton;
+  EXPECT_TRUE(read_file(path) == humanoid_mjcf(s))
+      << path << " is stale; regenerate with: build/motron-sim humanoid " << clip << " --out "
+      << path;
+}
+
+TEST(HumanoidModels, CommittedBandaiModelsAreUpToDate) {
+  expect_model_up_to_date("bandai.xml", "assets/mocap/dataset-2_walk_normal_001.bvh.gz");
+  expect_model_up_to_date("bandai_end_sites.xml", "assets/mocap/dataset-1_bow_normal_001.bvh.gz");
+}
+
+TEST(HumanoidMjcf, BandaiModelHasAJointPerDynamicJointAndAHead) {
+  const Skeleton s =
+      import_bvh(test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz")).skeleton;
+  ASSERT_EQ(s.num_joints(), 21);
+  const HumanoidLayout layout = humanoid_layout(s);
+  for (int j = 0; j < s.num_joints(); ++j)
+    EXPECT_EQ(layout.has_joint[j], !s.is_static[j] || j == 0);
+  ModelPtr m = load_model_string(humanoid_mjcf(s), "bandai humanoid");
+  EXPECT_EQ(m->nq, 7 + 4 * 20);
+  const double mass = mj_getTotalmass(m.get());
+  EXPECT_GT(mass, 50.0);
+  EXPECT_LT(mass, 80.0);
+  // The head is a 10 cm sphere on the Head body.
+  const int head = mj_name2id(m.get(), mjOBJ_BODY, "Head");
+  ASSERT_GE(head, 0);
+  bool sphere = false;
+  for (int g = 0; g < m->ngeom; ++g)
+    sphere |= m->geom_bodyid[g] == head && m->geom_type[g] == mjGEOM_SPHERE &&
+              std::abs(m->geom_size[3 * g] - 0.1) < 1e-12;
+  EXPECT_TRUE(sphere);
 }
 
 }  // namespace

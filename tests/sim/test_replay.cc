@@ -8,6 +8,7 @@
 #include "motron/error.h"
 #include "motron/kinematics.h"
 #include "motron/sim/mjcf_humanoid.h"
+#include "motron/sim/mocap_import.h"
 #include "motron/sim/mujoco_util.h"
 #include "replay_test_util.h"
 
@@ -79,6 +80,43 @@ TEST(Replay, RandomSkeletonWithPrefixMatchesForwardKinematics) {
     EXPECT_LT(max_replay_error(clip, "p/", &worst_rotation), 1e-5) << "seed " << seed;
     EXPECT_LT(worst_rotation, 1e-10) << "seed " << seed;
   }
+}
+
+// Real clips, every frame: the generated humanoid reproduces the skeleton's FK.
+TEST(Replay, ShippedBandaiClipsMatchForwardKinematics) {
+  for (const char* name : {"dataset-1_bow_normal_001.bvh.gz", "dataset-1_bye_normal_001.bvh.gz",
+                           "dataset-2_walk_normal_001.bvh.gz"}) {
+    const Clip clip = import_clip(test::source_path(std::string("assets/mocap/") + name));
+    ASSERT_GT(clip.num_frames(), 100) << name;
+    EXPECT_LT(max_replay_error(clip), 1e-5) << name;
+  }
+}
+
+TEST(Replay, H36mWalkingMatchesForwardKinematics) {
+  MOTRON_REQUIRE_SHARED(path, "h36m/S1/walking_1.txt.gz");
+  const Clip clip = import_clip(path);
+  ASSERT_GT(clip.num_frames(), 1000);
+  EXPECT_LT(max_replay_error(clip), 1e-5);
+}
+
+// The committed humanoid_models/ files, on clips from the shared data set.
+double max_replay_error_on_file(const Clip& clip, const std::string& model) {
+  ModelPtr m = load_model_file(test::source_path("humanoid_models/" + model));
+  HumanoidReplay replay(m.get(), clip.skeleton);
+  EXPECT_LT(replay.offset_mismatch(), 1e-6) << model;
+  DataPtr d(mj_makeData(m.get()));
+  const ReplayStats stats = replay_clip(replay, clip, d.get());
+  EXPECT_EQ(stats.frames, clip.num_frames());
+  return stats.max_deviation;
+}
+
+TEST(Replay, CommittedModelsReplaySharedClips) {
+  MOTRON_REQUIRE_SHARED(h36m, "h36m/S1/walking_1.txt.gz");
+  EXPECT_LT(max_replay_error_on_file(import_clip(h36m), "h36m.xml"), 1e-5);
+  MOTRON_REQUIRE_SHARED(set1, "bandai/set1/data/dataset-1_walk_musical_001.bvh.gz");
+  EXPECT_LT(max_replay_error_on_file(import_clip(set1), "bandai.xml"), 1e-5);
+  MOTRON_REQUIRE_SHARED(set2, "bandai/set2/data/dataset-2_run_active_026.bvh.gz");
+  EXPECT_LT(max_replay_error_on_file(import_clip(set2), "bandai.xml"), 1e-5);
 }
 
 TEST(Replay, WritesQposInMujocoLayout) {

@@ -7,3 +7,6 @@ add_executable(bench_replay bench_replay.cc)
 target_link_libraries(bench_replay PRIVATE benchmark::benchmark motron_sim)
 target_compile_definitions(bench_replay PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}")
+
+add_executable(bench_forecaster bench_forecaster.cc)
+target_link_libraries(bench_forecaster PRIVATE benchmark::benchmark motron_forecasting)

@@ -36,6 +36,11 @@ void scatter_graph_grad(const Mat<S>& dGint, const TypeGroups& g, S* dG) {
 }
 
 template <typename S>
+const S* wt(const std::vector<S>& v) {
+  return v.empty() ? nullptr : v.data();
+}
+
+template <typename S>
 Mat<S> normalised_internal(const S* G, const TypeGroups& g) {
   Mat<S> out;
   rownorm(internal_graph(G, g), out);
@@ -45,7 +50,8 @@ Mat<S> normalised_internal(const S* G, const TypeGroups& g) {
 }  // namespace
 
 template <typename S>
-void prepare_graphs(const Model<S>& model, int horizon, GraphCache<S>& gc) {
+void prepare_graphs(const Model<S>& model, int horizon, GraphCache<S>& gc,
+                    bool transposed_weights) {
   const ParamLayout& L = model.layout;
   const TypeGroups& g = model.groups;
   const S* P = model.data();
@@ -66,6 +72,17 @@ void prepare_graphs(const Model<S>& model, int horizon, GraphCache<S>& gc) {
   for (int t = 1; t < horizon; ++t) {
     gc.dec_pre[t] = gc.dec[t - 1] + Gta;
     rownorm(gc.dec_pre[t], gc.dec[t]);
+  }
+  for (auto* v : {&gc.wt_enc_hh, &gc.wt_dec_x, &gc.wt_dec_hh, &gc.wt_fc_q, &gc.wt_fc_cov})
+    v->clear();
+  if (transposed_weights) {
+    const NetShape& s = model.shape;
+    const int Kt = s.types(), D = NetShape::kState, ctx = D + s.Z + s.Bt;
+    transpose_weights(weight(P + L.enc_gru.Whh, 3 * s.E, s.E, 0, s.E), Kt, gc.wt_enc_hh);
+    transpose_weights(weight(P + L.dec_gru.Wih, 3 * s.Hd, ctx, 0, D), Kt, gc.wt_dec_x);
+    transpose_weights(weight(P + L.dec_gru.Whh, 3 * s.Hd, s.Hd, 0, s.Hd), Kt, gc.wt_dec_hh);
+    transpose_weights(weight(P + L.fc_q.W, s.O, s.Hd, 0, s.Hd), Kt, gc.wt_fc_q);
+    transpose_weights(weight(P + L.fc_cov.W, s.O, s.Hd, 0, s.Hd), Kt, gc.wt_fc_cov);
   }
 }
 
@@ -250,7 +267,7 @@ void forward(const Model<S>& model, const GraphCache<S>& gc, const NetInput<S>& 
     const S* hprev = hs + size_t(s) * E * NB;
     S* hnew = hs + size_t(s + 1) * E * NB;
     S* cpre = w.Cpre_enc.data() + size_t(s) * 3 * E * NB;
-    typed_forward(grp, Kt, Whh_e, P + L.enc_gru.bhh, hprev, cpre, B, false);
+    typed_forward_t(grp, Kt, Whh_e, wt(gc.wt_enc_hh), P + L.enc_gru.bhh, hprev, cpre, B, false);
     mix_forward(gc.enc_gru, cpre, w.C_enc.data(), 3 * E, B);
     for (int a = 0; a < Nn; ++a) {
       const size_t col = size_t(a) * B;
@@ -349,7 +366,8 @@ void forward(const Model<S>& model, const GraphCache<S>& gc, const NetInput<S>& 
     const S* hprev = w.hslot(t);
     S* hnew = w.hslot(t + 1);
     // GRU input path: W_x x_in + Q (h_enc part, b_ih) + one-hot column, then mix.
-    typed_forward(grp, Kt, Wx, static_cast<const S*>(nullptr), xin, apre, BZ, false);
+    typed_forward_t(grp, Kt, Wx, wt(gc.wt_dec_x), static_cast<const S*>(nullptr), xin, apre, BZ,
+                    false);
     for (int a = 0; a < Nn; ++a)
       for (int b = 0; b < B; ++b) {
         const S* q = w.Q.data() + (size_t(a) * B + b) * 3 * Hd;
@@ -360,16 +378,18 @@ void forward(const Model<S>& model, const GraphCache<S>& gc, const NetInput<S>& 
         }
       }
     mix_forward(G, apre, w.Ascr.data(), 3 * Hd, BZ);
-    typed_forward(grp, Kt, Whh_d, P + L.dec_gru.bhh, hprev, cpre, BZ, false);
+    typed_forward_t(grp, Kt, Whh_d, wt(gc.wt_dec_hh), P + L.dec_gru.bhh, hprev, cpre, BZ, false);
     mix_forward(G, cpre, w.Cscr.data(), 3 * Hd, BZ);
     gru_gates_forward(w.Ascr.data(), w.Cscr.data(), hprev, gates, cn, hnew, Hd, NBZ);
-    for (size_t i = 0; i < size_t(Hd) * NBZ; ++i) gt[i] = std::tanh(hnew[i]);
+    std::copy_n(hnew, size_t(Hd) * NBZ, gt);
+    tanh_inplace(gt, size_t(Hd) * NBZ);
     // Heads: a = tanh(TGLin_q(g)), a' = tanh(TGLin_cov(g)).
-    typed_forward(grp, Kt, Wq, P + L.fc_q.b, gt, qp, BZ, false);
+    typed_forward_t(grp, Kt, Wq, wt(gc.wt_fc_q), P + L.fc_q.b, gt, qp, BZ, false);
     mix_forward(gc.fc_q, qp, qa, O, BZ);
-    typed_forward(grp, Kt, Wc, P + L.fc_cov.b, gt, cp, BZ, false);
+    typed_forward_t(grp, Kt, Wc, wt(gc.wt_fc_cov), P + L.fc_cov.b, gt, cp, BZ, false);
     mix_forward(gc.fc_cov, cp, ca, O, BZ);
-    for (size_t i = 0; i < size_t(O) * NBZ; ++i) qa[i] = std::tanh(qa[i]), ca[i] = std::tanh(ca[i]);
+    tanh_inplace(qa, size_t(O) * NBZ);
+    tanh_inplace(ca, size_t(O) * NBZ);
     // Joint outputs (G fixed to I): v = to_q(a), w = to_cov(a'); dq = Exp(v), q_t = dq (x) q_{t-1}.
     S* v = w.v.data() + size_t(t) * 3 * JBZ;
     S* dqb = w.dqbar.data() + size_t(t) * 4 * JBZ;
@@ -700,7 +720,7 @@ MixtureView<S> mixture_view(const Model<S>& model, const Workspace<S>& ws) {
 template <typename S>
 Forecaster<S>::Forecaster(const Model<S>& model, int history, int horizon)
     : model_(model), H_(history), T_(horizon) {
-  prepare_graphs(model, horizon, gc_);
+  prepare_graphs(model, horizon, gc_, true);
 }
 
 template <typename S>
@@ -720,7 +740,7 @@ ForecastResult<S> Forecaster<S>::forecast(const S* q, const S* p, Workspace<S>& 
 }
 
 #define MOTRON_INSTANTIATE_NETWORK(S)                                                 \
-  template void prepare_graphs<S>(const Model<S>&, int, GraphCache<S>&);              \
+  template void prepare_graphs<S>(const Model<S>&, int, GraphCache<S>&, bool);        \
   template class Workspace<S>;                                                        \
   template void forward<S>(const Model<S>&, const GraphCache<S>&, const NetInput<S>&, \
                            Workspace<S>&);                                            \

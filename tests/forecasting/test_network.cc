@@ -228,6 +228,24 @@ TEST(NetworkLayers, TGGRUWithOneNodeIsStandardGRUCell) {
   }
 }
 
+TEST(NetworkLayers, SmallColumnKernelMatchesGemm) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> n;
+  for (int rows : {288, 96, 13, 3})
+    for (int cols : {8, 96, 17})
+      for (int nc : {1, 2, 5, 8, 10, 13}) {
+        tg::Mat<double> W(rows, cols), X(cols, nc), Y(rows, nc);
+        tg::Vec<double> b(rows);
+        for (int i = 0; i < W.size(); ++i) W.data()[i] = n(rng);
+        for (int i = 0; i < X.size(); ++i) X.data()[i] = n(rng);
+        for (int i = 0; i < Y.size(); ++i) Y.data()[i] = n(rng);
+        for (int i = 0; i < rows; ++i) b[i] = n(rng);
+        const tg::Mat<double> ref = Y + ((W * X).colwise() + b);
+        tg::small_gemm(W.data(), rows, cols, X.data(), Y.data(), nc, b.data(), true);
+        ASSERT_LT((Y - ref).norm(), 1e-12 * ref.norm()) << rows << " " << cols << " " << nc;
+      }
+}
+
 // --- Output semantics -------------------------------------------------------------------------
 
 TEST(Network, OutputsAreConsistent) {

@@ -53,10 +53,14 @@ struct GraphCache {
   Eigen::Matrix<S, Eigen::Dynamic, 1> latent_colsum;  // column sums of rownorm(G_latent)
   std::vector<Mat> dec_pre;  // dec_pre[t] before normalisation: G (t = 0), Ghat[t-1] + G_ta
   std::vector<Mat> dec;      // dec[t] = rownorm(dec_pre[t]), used at decoder step t + 1
+  // Column-major copies of the recurrent and head weights (inference only, see
+  // tg::small_gemm): empty unless prepare_graphs(..., transposed_weights = true).
+  std::vector<S> wt_enc_hh, wt_dec_x, wt_dec_hh, wt_fc_q, wt_fc_cov;
 };
 
 template <typename S>
-void prepare_graphs(const Model<S>& model, int horizon, GraphCache<S>& gc);
+void prepare_graphs(const Model<S>& model, int horizon, GraphCache<S>& gc,
+                    bool transposed_weights = false);
 
 // Gradients of the loss w.r.t. the network outputs, in the layouts of mixture_loss.h (any may
 // be null = zero). The decoder's backward combines them with the feedback path.

@@ -11,7 +11,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "motron/model/params.h"
 
@@ -118,6 +120,107 @@ void typed_backward(const TypeGroups& g, int ntypes, const WeightRef<S>& W, S* d
   }
 }
 
+// Y = Wt^T-style product for few columns: Wt is W stored column-major (rows x cols, i.e. the
+// transpose of the row-major spec storage), X is cols x nc (col-major), Y (=|+=) W X + b.
+// Eigen's GEMM re-packs the whole weight matrix on every call, which dominates when nc is a
+// handful (batch-1 inference); this register-blocked kernel reads each weight once per call.
+template <typename S, int NC, int R>
+inline void small_gemm_rows(const S* Wt, int rows, int cols, int r0, const S* X, S* Y, const S* b,
+                            bool accumulate) {
+  S acc[NC][R];
+  for (int c = 0; c < NC; ++c)
+    for (int r = 0; r < R; ++r) acc[c][r] = S(0);
+  for (int i = 0; i < cols; ++i) {
+    const S* w = Wt + size_t(i) * rows + r0;
+    for (int c = 0; c < NC; ++c) {
+      const S xv = X[size_t(c) * cols + i];
+      for (int r = 0; r < R; ++r) acc[c][r] += w[r] * xv;
+    }
+  }
+  for (int c = 0; c < NC; ++c) {
+    S* y = Y + size_t(c) * rows + r0;
+    for (int r = 0; r < R; ++r)
+      y[r] = (accumulate ? y[r] : S(0)) + acc[c][r] + (b ? b[r0 + r] : S(0));
+  }
+}
+
+template <typename S, int NC>
+inline void small_gemm_block(const S* Wt, int rows, int cols, const S* X, S* Y, const S* b,
+                             bool accumulate) {
+  int r0 = 0;
+  for (; r0 + 32 <= rows; r0 += 32)
+    small_gemm_rows<S, NC, 32>(Wt, rows, cols, r0, X, Y, b, accumulate);
+  for (; r0 + 8 <= rows; r0 += 8)
+    small_gemm_rows<S, NC, 8>(Wt, rows, cols, r0, X, Y, b, accumulate);
+  for (; r0 < rows; ++r0) small_gemm_rows<S, NC, 1>(Wt, rows, cols, r0, X, Y, b, accumulate);
+}
+
+template <typename S>
+void small_gemm(const S* Wt, int rows, int cols, const S* X, S* Y, int nc, const S* b,
+                bool accumulate) {
+  while (nc > 0) {
+    const int n = std::min(nc, 8);
+    switch (n) {
+      case 1:
+        small_gemm_block<S, 1>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+      case 2:
+        small_gemm_block<S, 2>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+      case 3:
+        small_gemm_block<S, 3>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+      case 4:
+        small_gemm_block<S, 4>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+      case 5:
+        small_gemm_block<S, 5>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+      case 6:
+        small_gemm_block<S, 6>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+      case 7:
+        small_gemm_block<S, 7>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+      default:
+        small_gemm_block<S, 8>(Wt, rows, cols, X, Y, b, accumulate);
+        break;
+    }
+    X += size_t(n) * cols, Y += size_t(n) * rows, nc -= n;
+  }
+}
+
+// typed_forward with pre-transposed weights Wt (type k at Wt + k*rows*cols, see small_gemm):
+// uses the small kernel when a type has at most `max_small` columns, else Eigen's GEMM on W.
+template <typename S>
+void typed_forward_t(const TypeGroups& g, int ntypes, const WeightRef<S>& W, const S* Wt,
+                     const S* b, const S* X, S* Y, int C, bool accumulate, int max_small = 16) {
+  for (int k = 0; k < ntypes; ++k) {
+    const int c0 = g.first[k] * C, nc = g.count[k] * C;
+    const S* bk = b ? b + size_t(k) * W.rows : nullptr;
+    if (Wt && nc <= max_small) {
+      small_gemm(Wt + size_t(k) * W.rows * W.cols, W.rows, W.cols, X + size_t(c0) * W.cols,
+                 Y + size_t(c0) * W.rows, nc, bk, accumulate);
+      continue;
+    }
+    CMapM<S> Xk(X + size_t(c0) * W.cols, W.cols, nc);
+    MapM<S> Yk(Y + size_t(c0) * W.rows, W.rows, nc);
+    if (accumulate)
+      Yk.noalias() += W.map(k) * Xk;
+    else
+      Yk.noalias() = W.map(k) * Xk;
+    if (bk) Yk.colwise() += Eigen::Map<const Vec<S>>(bk, W.rows);
+  }
+}
+
+// Column-major copies of the first ntypes type matrices of W (for typed_forward_t).
+template <typename S>
+void transpose_weights(const WeightRef<S>& W, int ntypes, std::vector<S>& out) {
+  out.resize(size_t(ntypes) * W.rows * W.cols);
+  for (int k = 0; k < ntypes; ++k)
+    MapM<S>(out.data() + size_t(k) * W.rows * W.cols, W.rows, W.cols) = W.map(k);
+}
+
 // Y_i = sum_j Ghat_ij Z_j for an F x (N*C) tensor.
 template <typename S>
 void mix_forward(const Mat<S>& Ghat, const S* Z, S* Y, int F, int C) {
@@ -158,20 +261,28 @@ inline S sigmoid(S x) {
 template <typename S>
 void gru_gates_forward(const S* A, const S* C, const S* hprev, S* gates, S* cn, S* h, int H,
                        int ncols) {
+  using Arr = Eigen::Array<S, Eigen::Dynamic, 1>;
+  using CM = Eigen::Map<const Arr>;
+  using M = Eigen::Map<Arr>;
   for (int c = 0; c < ncols; ++c) {
     const S* a = A + size_t(c) * 3 * H;
     const S* cc = C + size_t(c) * 3 * H;
     S* gt = gates + size_t(c) * 3 * H;
-    for (int i = 0; i < H; ++i) {
-      const S r = sigmoid(a[i] + cc[i]);
-      const S u = sigmoid(a[H + i] + cc[H + i]);
-      const S n = std::tanh(a[2 * H + i] + r * cc[2 * H + i]);
-      const S hp = hprev[size_t(c) * H + i];
-      gt[i] = r, gt[H + i] = u, gt[2 * H + i] = n;
-      cn[size_t(c) * H + i] = cc[2 * H + i];
-      h[size_t(c) * H + i] = (S(1) - u) * n + u * hp;
-    }
+    // Vectorised: sigma(x) = (1 + tanh(x/2))/2 with Eigen's packet tanh.
+    M r(gt, H), u(gt + H, H), n(gt + 2 * H, H);
+    r = S(0.5) * ((S(0.5) * (CM(a, H) + CM(cc, H))).tanh() + S(1));
+    u = S(0.5) * ((S(0.5) * (CM(a + H, H) + CM(cc + H, H))).tanh() + S(1));
+    n = (CM(a + 2 * H, H) + r * CM(cc + 2 * H, H)).tanh();
+    M(cn + size_t(c) * H, H) = CM(cc + 2 * H, H);
+    M(h + size_t(c) * H, H) = (S(1) - u) * n + u * CM(hprev + size_t(c) * H, H);
   }
+}
+
+// Elementwise tanh of n values (vectorised).
+template <typename S>
+void tanh_inplace(S* x, size_t n) {
+  Eigen::Map<Eigen::Array<S, Eigen::Dynamic, 1>> a(x, static_cast<Eigen::Index>(n));
+  a = a.tanh();
 }
 
 // Backward of gru_gates_forward: writes dA, dC (3H per column) and dhprev = dh * u (overwrite).

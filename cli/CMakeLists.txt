@@ -12,6 +12,9 @@ target_link_libraries(motron_cli_train PUBLIC motron_cli_config motron_sim Threa
 # The motron-sim program: one verb per file, each registering its subcommand.
 add_executable(motron-sim
   main.cc
+  eval_data.cc
+  verb_evaluate.cc
+  verb_forecast.cc
   replay_common.cc
   verb_humanoid.cc
   verb_replay.cc

@@ -1,0 +1,131 @@
+#include "eval_data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "motron/clip_ops.h"
+#include "motron/error.h"
+#include "motron/sim/mocap_import.h"
+
+namespace fs = std::filesystem;
+
+namespace motron::cli {
+
+namespace {
+bool has_suffix(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+bool is_clip_file(const std::string& name) {
+  for (const char* ext : {".bvh", ".bvh.gz", ".txt", ".txt.gz", ".mclip"})
+    if (has_suffix(name, ext)) return true;
+  return false;
+}
+
+// The H3.6M file of one subaction: <action>_<sub>.txt or .txt.gz, "" if absent.
+std::string h36m_file(const std::string& dir, const std::string& action, int sub) {
+  for (const char* ext : {".txt.gz", ".txt"}) {
+    const std::string p = dir + "/" + action + "_" + std::to_string(sub) + ext;
+    if (fs::is_regular_file(p)) return p;
+  }
+  return "";
+}
+}  // namespace
+
+Clip load_clip_at_rate(const std::string& path, double fps) {
+  Clip clip = sim::import_clip(path);
+  if (std::abs(clip.fps - fps) > 1e-9 * fps) clip = resample(clip, fps, 0);
+  return clip;
+}
+
+std::vector<const Clip*> EvalData::clip_pointers() const {
+  std::vector<const Clip*> out;
+  for (const auto& c : clips) out.push_back(c.get());
+  return out;
+}
+
+std::vector<std::string> find_clip_files(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw Error(dir + ": not a folder");
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && is_clip_file(e.path().filename().string()))
+      out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+EvalData load_eval_data(const std::string& data_dir, const std::string& protocol, double fps,
+                        int history, int horizon) {
+  EvalData d;
+  int n = 0, stride = 0;
+  const ProtocolKind kind = parse_protocol(protocol, &n, &stride);
+  auto add_clip = [&](const std::string& path) {
+    d.clips.push_back(std::make_unique<Clip>(load_clip_at_rate(path, fps)));
+    d.clip_paths.push_back(path);
+    return int(d.clips.size()) - 1;
+  };
+  if (kind == ProtocolKind::kH36m) {
+    if (std::abs(fps - 25.0) > 1e-9)
+      throw Error("--protocol " + protocol +
+                  " is defined on the 25 Hz H3.6M sequences; this "
+                  "model runs at " +
+                  std::to_string(fps) + " Hz (use stride:S or a WINDOWS.csv)");
+    if (!fs::is_directory(data_dir)) throw Error(data_dir + ": not a folder");
+    for (const std::string& action : h36m_actions()) {
+      int idx[2] = {-1, -1}, len[2] = {0, 0};
+      for (int sub = 1; sub <= 2; ++sub) {
+        const std::string f = h36m_file(data_dir, action, sub);
+        if (f.empty()) {
+          d.missing.push_back(action + "_" + std::to_string(sub));
+          continue;
+        }
+        idx[sub - 1] = add_clip(f);
+        len[sub - 1] = d.clips.back()->num_frames();
+      }
+      if (idx[0] < 0 && idx[1] < 0) continue;  // action skipped; "average" is over the rest
+      const std::vector<EvalWindow> w =
+          h36m_test_windows(action, idx[0], len[0], idx[1], len[1], n, history, horizon);
+      d.windows.insert(d.windows.end(), w.begin(), w.end());
+    }
+    if (d.windows.empty()) throw Error(data_dir + ": no H3.6M files <action>_<1|2>.txt[.gz] found");
+    d.average_over_actions = true;
+  } else if (kind == ProtocolKind::kStride) {
+    std::vector<int> lengths;
+    std::vector<std::string> actions;
+    for (const std::string& f : find_clip_files(data_dir)) {
+      add_clip(f);
+      lengths.push_back(d.clips.back()->num_frames());
+      actions.push_back(action_from_clip_path(f));
+    }
+    if (d.clips.empty()) throw Error(data_dir + ": no clip files found");
+    d.windows = stride_windows(lengths, actions, stride, history, horizon);
+    if (d.windows.empty())
+      throw Error(data_dir + ": no clip is long enough for " + std::to_string(history) +
+                  " history frames and " + std::to_string(horizon) + " steps");
+    d.average_over_actions = false;
+  } else {
+    std::map<std::string, int> cache;
+    const ClipResolver resolve = [&](const std::string& rel, int* frames) -> int {
+      const auto it = cache.find(rel);
+      if (it != cache.end()) {
+        *frames = d.clips[it->second]->num_frames();
+        return it->second;
+      }
+      const std::string path = (fs::path(data_dir) / rel).string();
+      if (!fs::is_regular_file(path)) return -1;
+      const int i = add_clip(path);
+      d.clip_paths.back() = rel;
+      cache[rel] = i;
+      *frames = d.clips[i]->num_frames();
+      return i;
+    };
+    d.windows = read_windows_csv(protocol, history, horizon, resolve);
+    if (d.windows.empty()) throw Error(protocol + ": no windows");
+    d.average_over_actions = false;
+  }
+  return d;
+}
+
+}  // namespace motron::cli

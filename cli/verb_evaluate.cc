@@ -1,0 +1,210 @@
+// motron-sim evaluate --checkpoint FILE --data DIR --protocol P [--samples N] [--seed S] --out DIR
+//
+// Scores Motron (W-Mean, ML-mode, best-of-3/5, NLL and, with --samples, KDE-NLL/APD/ADE/FDE) and
+// the zero-velocity and constant-velocity baselines on the test windows of a protocol (spec 8),
+// prints per-action tables and writes metrics.csv / metrics.json (long form) into --out.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <unistd.h>
+
+#include "eval_data.h"
+#include "motron/clip_io.h"
+#include "motron/error.h"
+#include "motron/eval/baselines.h"
+#include "motron/eval/evaluator.h"
+#include "motron/eval/motron_forecaster.h"
+#include "motron/metrics/metric_table.h"
+#include "motron/model/checkpoint.h"
+#include "verbs.h"
+
+namespace motron::cli {
+
+namespace {
+
+std::string fmt_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+struct EvaluateArgs {
+  std::string checkpoint, data, protocol, out;
+  int samples = 0;
+  unsigned long long seed = 0;
+  bool baselines_only = false;
+  double fps = 25.0;
+  int history = 50;
+  double horizon_ms = 0.0;
+};
+
+// The reported horizons of spec 8 (80 ... 1000 ms), as steps at the model's rate.
+std::vector<int> table_steps(double fps, int horizon) {
+  std::vector<int> steps;
+  for (double ms : {80.0, 160.0, 320.0, 400.0, 560.0, 720.0, 880.0, 1000.0}) {
+    const int s = int(std::lround(ms * fps / 1000.0));
+    if (s >= 1 && s <= horizon && (steps.empty() || steps.back() != s)) steps.push_back(s);
+  }
+  if (steps.empty()) steps.push_back(horizon);
+  return steps;
+}
+
+const char* metric_label(const std::string& m) {
+  if (m == "mae_l2") return "MAE-L2 (rad, ZYX Euler, joints 1..J-1)";
+  if (m == "mpjpe_mm") return "MPJPE (mm, all joints, root rotation ignored)";
+  if (m == "nll") return "NLL (-log p per step, mean over nodes)";
+  if (m == "kde_nll") return "KDE-NLL (sum over movable joints, clipped at 20)";
+  if (m == "apd") return "APD (m)";
+  if (m == "ade") return "ADE (m)";
+  if (m == "fde") return "FDE (m)";
+  return "";
+}
+
+void print_tables(const MetricTable& table, double fps, const std::vector<int>& steps,
+                  MetricTable::Average avg, size_t windows) {
+  std::vector<std::string> actions = table.actions();
+  actions.push_back("average");
+  for (const std::string& metric : table.metrics()) {
+    std::printf("\n%s\n%-22s", metric_label(metric), "ms");
+    for (int s : steps) std::printf(" %8.0f", s * 1000.0 / fps);
+    std::printf("\n");
+    for (const std::string& action : actions) {
+      bool header = false;
+      for (const std::string& method : table.methods()) {
+        if (std::isnan(table.value(method, action, metric, steps.front(), avg))) continue;
+        if (!header) {
+          if (action == "average")
+            std::printf(
+                "average (%s, %zu windows)\n",
+                avg == MetricTable::Average::kOverActions ? "mean of actions" : "pooled windows",
+                windows);
+          else
+            std::printf("%s\n", action.c_str());
+          header = true;
+        }
+        std::printf("  %-20s", method.c_str());
+        for (int s : steps) std::printf(" %8.3f", table.value(method, action, metric, s, avg));
+        std::printf("\n");
+      }
+    }
+  }
+}
+
+void run_evaluate(const EvaluateArgs& a) {
+  if (a.checkpoint.empty() && !a.baselines_only)
+    throw Error("evaluate: --checkpoint is required (or --baselines-only)");
+  if (a.samples < 0 || a.samples == 1) throw Error("--samples must be 0 or at least 2");
+  // The model's rate, history and horizon come from the checkpoint; without one, from options.
+  std::unique_ptr<Checkpoint> ckpt;
+  double fps = a.fps;
+  int history = a.history, max_horizon = 0;
+  if (!a.checkpoint.empty()) {
+    ckpt = std::make_unique<Checkpoint>(load_checkpoint(a.checkpoint));
+    fps = ckpt->model.fps;
+    history = ckpt->model.history;
+    max_horizon = ckpt->model.horizon;
+  }
+  if (!(fps > 0)) throw Error("--fps must be positive");
+  if (history < 2) throw Error("--history must be at least 2");
+  const double horizon_ms =
+      a.horizon_ms > 0 ? a.horizon_ms : (max_horizon > 0 ? max_horizon * 1000.0 / fps : 1000.0);
+  const int horizon = int(std::lround(horizon_ms * fps / 1000.0));
+  if (horizon < 1) throw Error("--horizon-ms is shorter than one frame");
+  if (max_horizon > 0 && horizon > max_horizon && !a.baselines_only)
+    throw Error("--horizon-ms " + std::to_string(horizon_ms) + " is longer than the model's " +
+                std::to_string(max_horizon) + " steps");
+
+  std::fprintf(stderr, "evaluate: loading %s (%s) at %g Hz, history %d, horizon %d steps\n",
+               a.data.c_str(), a.protocol.c_str(), fps, history, horizon);
+  const EvalData data = load_eval_data(a.data, a.protocol, fps, history, horizon);
+  for (const std::string& m : data.missing)
+    std::fprintf(stderr,
+                 "evaluate: %s: no file (its draws come from the other subaction, or the "
+                 "action is skipped)\n",
+                 m.c_str());
+  if (ckpt)
+    for (size_t c = 0; c < data.clips.size(); ++c)
+      require_skeleton(*ckpt, data.clips[c]->skeleton, data.clip_paths[c]);
+
+  ZeroVelocityForecaster zero_velocity;
+  ConstantVelocityForecaster constant_velocity;
+  std::vector<const PoseForecaster*> forecasters = {&zero_velocity, &constant_velocity};
+  std::unique_ptr<MotronPoseForecaster> motron;
+  if (ckpt && !a.baselines_only) {
+    motron = std::make_unique<MotronPoseForecaster>(model_from_checkpoint(*ckpt, a.checkpoint),
+                                                    ckpt->skeleton, history, horizon);
+    forecasters.insert(forecasters.begin(), motron.get());
+  } else if (a.samples > 0) {
+    std::fprintf(stderr, "evaluate: --samples needs a Motron checkpoint; ignored\n");
+  }
+
+  EvalOptions opt;
+  opt.steps = horizon;
+  opt.samples = a.samples;
+  opt.seed = a.seed;
+  MetricTable table;
+  const size_t total = data.windows.size();
+  const bool tty = isatty(2);
+  evaluate_windows(data.clip_pointers(), data.windows, forecasters, opt, &table,
+                   [total, tty](size_t done, size_t) {
+                     if (tty && (done % 64 == 0 || done == total))
+                       std::fprintf(stderr, "\revaluate: %zu / %zu windows", done, total);
+                     if (done == total)
+                       std::fprintf(stderr, "%sevaluate: %zu windows scored\n", tty ? "\n" : "",
+                                    total);
+                   });
+
+  const MetricTable::Average avg = data.average_over_actions ? MetricTable::Average::kOverActions
+                                                             : MetricTable::Average::kOverWindows;
+  print_tables(table, fps, table_steps(fps, horizon), avg, total);
+
+  const std::vector<MetricRow> rows = table.rows(fps, avg);
+  std::filesystem::create_directories(a.out);
+  const std::vector<std::pair<std::string, std::string>> info = {
+      {"protocol", a.protocol},
+      {"data", a.data},
+      {"checkpoint", a.checkpoint},
+      {"fps", fmt_number(fps)},
+      {"history", std::to_string(history)},
+      {"horizon_steps", std::to_string(horizon)},
+      {"samples", std::to_string(a.samples)},
+      {"seed", std::to_string(a.seed)},
+      {"windows", std::to_string(total)},
+      {"average", data.average_over_actions ? "mean of per-action means" : "mean over windows"}};
+  write_file_atomically(a.out + "/metrics.csv", metric_rows_to_csv(rows));
+  write_file_atomically(a.out + "/metrics.json", metric_rows_to_json(rows, info));
+  std::printf("\nwrote %s/metrics.csv and metrics.json (%zu rows)\n", a.out.c_str(), rows.size());
+}
+
+}  // namespace
+
+void add_evaluate_verb(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate", "Score Motron and baselines on test windows (MAE-L2, MPJPE, NLL, KDE-NLL, ...)");
+  auto a = std::make_shared<EvaluateArgs>();
+  cmd->add_option("--checkpoint", a->checkpoint, "Motron checkpoint");
+  cmd->add_option("--data", a->data,
+                  "Test data folder (H3.6M subject folder such as S5, or a folder of clips)")
+      ->required();
+  cmd->add_option("--protocol", a->protocol,
+                  "h36m-256 | h36m-8 | stride:S | WINDOWS.csv (columns clip,start_frame)")
+      ->required();
+  cmd->add_option("--samples", a->samples,
+                  "Sampled futures per window for KDE-NLL, APD, ADE and FDE (0 = off)");
+  cmd->add_option("--seed", a->seed, "Sampling seed");
+  cmd->add_option("--out", a->out, "Output folder for metrics.csv and metrics.json")->required();
+  cmd->add_flag("--baselines-only", a->baselines_only,
+                "Score only the zero- and constant-velocity baselines (no checkpoint needed)");
+  cmd->add_option("--fps", a->fps, "Model frame rate without a checkpoint (Hz)")
+      ->capture_default_str();
+  cmd->add_option("--history", a->history, "History frames H without a checkpoint")
+      ->capture_default_str();
+  cmd->add_option("--horizon-ms", a->horizon_ms,
+                  "Prediction horizon in ms (default: the model's, or 1000 without a checkpoint)");
+  cmd->callback([a] { run_evaluate(*a); });
+}
+
+}  // namespace motron::cli

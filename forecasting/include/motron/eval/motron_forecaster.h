@@ -1,0 +1,74 @@
+// The Motron network (model/network.h) and its output mixture (spec 4, 5, 13) behind the
+// PoseForecaster interface, so that `evaluate` scores it exactly like the baselines, and the
+// raw distribution for `forecast`.
+//
+// Poses in, poses out: the history's dynamic joints (skeleton order = the network's node order)
+// are made sign-continuous over time (decision 12.2) and fed in float; outputs are full-skeleton
+// poses with static joints at the identity and the root translation from the position branch
+// (or held at its last value without one).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "motron/eval/forecaster.h"
+#include "motron/model/checkpoint.h"
+#include "motron/model/network.h"
+#include "motron/skeleton.h"
+
+namespace motron {
+
+// One forecast's mixture in double precision, per step t = 1..T, node n and mode k.
+struct MotronMixture {
+  int T = 0, N = 0, Z = 0;
+  bool position = false;
+  std::vector<int> node_joint;  // [N] skeleton joint of each node
+  std::vector<double> pi;       // [Z]
+  std::vector<Quatd> q0;        // [N] q_{H-1}
+  std::vector<Quatd> dq;        // [T][N][Z] mean increments
+  std::vector<Quatd> mu;        // [T][N][Z] integrated means (spec 4.2)
+  std::vector<Mat3d> sigma_dq;  // [T][N][Z] increment covariances
+  std::vector<Mat3d> sigma;     // [T][N][Z] integrated covariances Sigma_t (spec 4.2)
+  Vec3d p0 = Vec3d::Zero();     // root position at the present frame
+  std::vector<Vec3d> m;         // [T][Z] per-frame displacement means
+  std::vector<Mat3d> sigma_dp;  // [T][Z]
+  std::vector<Vec3d> mu_p;      // [T][Z] integrated position means (spec 13.3)
+  std::vector<Mat3d> sigma_p;   // [T][Z] integrated position covariances
+
+  size_t at(int t, int n, int k) const { return (size_t(t) * N + n) * Z + k; }
+  // W-Mean of spec 5.4 at (t, n): the top eigenvector of sum_k pi_k^2 mu_k mu_k^T.
+  Quatd weighted_mean(int t, int n) const;
+  int ml_mode() const;  // argmax pi
+};
+
+class MotronPoseForecaster : public PoseForecaster {
+ public:
+  // The model is copied; `horizon` is the largest number of steps predict() will be asked for.
+  MotronPoseForecaster(const Model<float>& model, const Skeleton& skeleton, int history,
+                       int horizon);
+  ~MotronPoseForecaster() override;
+
+  std::string name() const override { return "motron"; }
+  std::string point_method() const override { return "wmean"; }
+  int history_frames() const override { return history_; }
+  // Point = W-Mean, modes = component means with pi, distribution = NLL and sampling (spec 5.2,
+  // one k per sample shared by rotations and position, decision 13.9.6). Not thread-safe.
+  Forecast predict(const PoseSequence& history, int steps) const override;
+
+  // The mixture of one forecast (for `forecast`).
+  MotronMixture mixture(const PoseSequence& history, int steps) const;
+
+  const Skeleton& skeleton() const { return skeleton_; }
+
+ private:
+  struct Impl;
+  Skeleton skeleton_;
+  int history_, horizon_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Builds the network of a checkpoint (net_shape + its parameter blocks). `path` is for messages.
+Model<float> model_from_checkpoint(const Checkpoint& ckpt, const std::string& path);
+
+}  // namespace motron

@@ -1,0 +1,279 @@
+#include "motron/eval/motron_forecaster.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+
+#include "motron/error.h"
+#include "motron/model/distribution.h"
+#include "motron/model/gaussian3.h"
+#include "motron/model/mixture_loss.h"
+#include "motron/model/model_setup.h"
+
+namespace motron {
+
+Quatd MotronMixture::weighted_mean(int t, int n) const {
+  std::vector<double> qs(size_t(Z) * 4);
+  for (int k = 0; k < Z; ++k)
+    for (int c = 0; c < 4; ++c) qs[size_t(k) * 4 + c] = mu[at(t, n, k)][c];
+  return quat_weighted_mean<double>(qs.data(), pi.data(), Z);
+}
+
+int MotronMixture::ml_mode() const {
+  return int(std::max_element(pi.begin(), pi.end()) - pi.begin());
+}
+
+namespace {
+
+// The raw float outputs of one forecast (what mixture_loss reads) plus the double mixture.
+class MotronDistribution : public ForecastDistribution {
+ public:
+  int T = 0, N = 0, Z = 0;
+  bool position = false;
+  float velocity_factor = 1;
+  std::vector<float> logits, q0, dq, mu, w, p0, m, wp;
+  MotronMixture mix;
+  int joints = 0;
+  Vec3d last_root = Vec3d::Zero();
+
+  // The mixture_loss/distribution view of the stored outputs (batch 1, T steps).
+  MixtureView<float> view() const {
+    MixtureView<float> v;
+    v.B = 1;
+    v.T = T;
+    v.N = N;
+    v.Z = Z;
+    v.logits = logits.data();
+    v.q0 = q0.data();
+    v.dq = dq.data();
+    v.mu = mu.data();
+    v.w = w.data();
+    if (position) {
+      v.p0 = p0.data();
+      v.m = m.data();
+      v.wp = wp.data();
+    }
+    v.velocity_factor = velocity_factor;
+    return v;
+  }
+
+  std::vector<double> log_likelihood_per_step(const PoseSequence& truth) const override {
+    if (truth.frames() < T || truth.joints != joints)
+      throw Error("motron: the truth does not match the forecast");
+    std::vector<float> yq(size_t(T) * N * 4), yp(position ? size_t(T) * 3 : 0);
+    for (int t = 0; t < T; ++t) {
+      for (int n = 0; n < N; ++n) {
+        const Quatd& q = truth.pose(t)[mix.node_joint[n]];
+        for (int c = 0; c < 4; ++c) yq[(size_t(t) * N + n) * 4 + c] = float(q[c]);
+      }
+      if (position)
+        for (int c = 0; c < 3; ++c) yp[size_t(t) * 3 + c] = float(truth.root_translation[t][c]);
+    }
+    const MixtureView<float> v = view();
+    const MixtureTargets<float> y{yq.data(), position ? yp.data() : nullptr};
+    std::vector<float> llq(size_t(T) * N), llp(T);
+    const MixtureLogLik<float> ll{llq.data(), position ? llp.data() : nullptr};
+    mixture_loss(v, y, lws_, static_cast<const MixtureGradients<float>*>(nullptr), &ll);
+    std::vector<double> out(T);
+    for (int t = 0; t < T; ++t) {
+      double s = 0;
+      for (int n = 0; n < N; ++n) s += llq[size_t(t) * N + n];
+      if (position) s += llp[t];  // the root position counts as one more node (13.9.7)
+      out[t] = s / double(N + (position ? 1 : 0));
+    }
+    return out;
+  }
+
+  // Spec 5.2 / decision 13.9.6 through sample_mixture (one k per sample for rotations and
+  // position); static joints stay at the identity.
+  std::vector<PoseSequence> sample(int count, uint64_t seed) const override {
+    std::vector<float> q(size_t(count) * T * N * 4), p(position ? size_t(count) * T * 3 : 0);
+    sample_mixture(view(), count, seed, q.data(), position ? p.data() : nullptr, nullptr);
+    std::vector<PoseSequence> out(count);
+    for (int s = 0; s < count; ++s) {
+      out[s].resize(T, joints);
+      for (int t = 0; t < T; ++t) {
+        for (int n = 0; n < N; ++n) {
+          const float* x = &q[((size_t(s) * T + t) * N + n) * 4];
+          out[s].pose(t)[mix.node_joint[n]] = Quatd(x[0], x[1], x[2], x[3]);
+        }
+        out[s].root_translation[t] =
+            position ? Vec3d(p[(size_t(s) * T + t) * 3], p[(size_t(s) * T + t) * 3 + 1],
+                             p[(size_t(s) * T + t) * 3 + 2])
+                     : last_root;
+      }
+    }
+    return out;
+  }
+
+ private:
+  mutable MixtureLossWorkspace<float> lws_;
+};
+
+Mat3d cov_from_head(const float* raw, double scale) {
+  double r[6];
+  for (int i = 0; i < 6; ++i) r[i] = raw[i];
+  CovHead<double> h;
+  cov_head_forward<double>(r, scale, h);
+  return h.L * h.L.transpose();
+}
+
+}  // namespace
+
+struct MotronPoseForecaster::Impl {
+  Model<float> model;
+  std::unique_ptr<Forecaster<float>> net;
+  std::unique_ptr<Workspace<float>> ws;
+  std::vector<int> node_joint;
+  std::shared_ptr<MotronDistribution> run(const PoseSequence& history, int steps, int joints);
+};
+
+MotronPoseForecaster::MotronPoseForecaster(const Model<float>& model, const Skeleton& skeleton,
+                                           int history, int horizon)
+    : skeleton_(skeleton), history_(history), horizon_(horizon), impl_(new Impl) {
+  impl_->model = model;
+  impl_->node_joint = skeleton.dynamic_joints();
+  if (int(impl_->node_joint.size()) != model.shape.joints)
+    throw Error("motron: the model has " + std::to_string(model.shape.joints) +
+                " joint nodes but the skeleton '" + skeleton.name + "' has " +
+                std::to_string(impl_->node_joint.size()) + " dynamic joints");
+  if (history < 2) throw Error("motron: the history must be at least 2 frames");
+  impl_->net = std::make_unique<Forecaster<float>>(impl_->model, history, horizon);
+  impl_->ws = std::make_unique<Workspace<float>>(impl_->net->make_workspace());
+}
+
+MotronPoseForecaster::~MotronPoseForecaster() = default;
+
+std::shared_ptr<MotronDistribution> MotronPoseForecaster::Impl::run(const PoseSequence& history,
+                                                                    int steps, int joints) {
+  const int H = net->history(), N = int(node_joint.size());
+  if (history.frames() != H || history.joints != joints)
+    throw Error("motron: the history does not match the model (" + std::to_string(H) +
+                " frames of " + std::to_string(joints) + " joints expected)");
+  if (steps < 1 || steps > net->horizon())
+    throw Error("motron: " + std::to_string(steps) + " steps asked, the model forecasts at most " +
+                std::to_string(net->horizon()));
+  const bool position = model.shape.position;
+  std::vector<float> q(size_t(H) * N * 4), p(size_t(H) * 3);
+  for (int n = 0; n < N; ++n) {
+    Quatd prev = Quatd::Zero();
+    for (int s = 0; s < H; ++s) {
+      Quatd x = history.pose(s)[node_joint[n]];
+      if (s > 0 && x.dot(prev) < 0) x = -x;  // temporal hemisphere continuity (12.2)
+      prev = x;
+      for (int c = 0; c < 4; ++c) q[(size_t(s) * N + n) * 4 + c] = float(x[c]);
+    }
+  }
+  for (int s = 0; s < H; ++s)
+    for (int c = 0; c < 3; ++c) p[size_t(s) * 3 + c] = float(history.root_translation[s][c]);
+  const ForecastResult<float> r = net->forecast(q.data(), position ? p.data() : nullptr, *ws);
+  const int Tn = r.T, Z = r.Z, T = steps;
+  auto d = std::make_shared<MotronDistribution>();
+  d->T = T;
+  d->N = N;
+  d->Z = Z;
+  d->position = position;
+  d->velocity_factor = float(model.shape.velocity_factor);
+  d->joints = joints;
+  d->last_root = history.root_translation[H - 1];
+  const size_t tnz = size_t(T) * N * Z;
+  d->logits.assign(r.logits, r.logits + Z);
+  d->q0.assign(r.q0, r.q0 + size_t(N) * 4);
+  d->dq.assign(r.dq, r.dq + tnz * 4);  // steps are the leading axis, so a prefix is steps 1..T
+  d->mu.assign(r.mu, r.mu + tnz * 4);
+  d->w.assign(r.w, r.w + tnz * 6);
+  (void)Tn;
+  if (position) {
+    d->p0.assign(r.p0, r.p0 + 3);
+    d->m.assign(r.m, r.m + size_t(T) * Z * 3);
+    d->wp.assign(r.wp, r.wp + size_t(T) * Z * 6);
+  }
+  MotronMixture& mx = d->mix;
+  mx.T = T;
+  mx.N = N;
+  mx.Z = Z;
+  mx.position = position;
+  mx.node_joint = node_joint;
+  mx.pi.assign(r.pi, r.pi + Z);
+  mx.q0.resize(N);
+  for (int n = 0; n < N; ++n)
+    mx.q0[n] = Quatd(r.q0[4 * n], r.q0[4 * n + 1], r.q0[4 * n + 2], r.q0[4 * n + 3]);
+  mx.dq.resize(tnz);
+  mx.mu.resize(tnz);
+  mx.sigma_dq.resize(tnz);
+  mx.sigma.resize(tnz);
+  for (size_t i = 0; i < tnz; ++i) {
+    mx.dq[i] = Quatd(r.dq[4 * i], r.dq[4 * i + 1], r.dq[4 * i + 2], r.dq[4 * i + 3]);
+    mx.mu[i] = Quatd(r.mu[4 * i], r.mu[4 * i + 1], r.mu[4 * i + 2], r.mu[4 * i + 3]);
+    mx.sigma_dq[i] = cov_from_head(r.w + 6 * i, 1.0);
+  }
+  // Sigma_t (spec 4.2) and the position components (spec 13.3) from the distribution module.
+  const MixtureView<float> v = d->view();
+  std::vector<float> sig(tnz * 9);
+  rotation_covariances(v, sig.data());
+  auto mat = [](const float* x) {
+    Mat3d M;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) M(r, c) = x[3 * r + c];
+    return M;
+  };
+  for (size_t i = 0; i < tnz; ++i) mx.sigma[i] = mat(&sig[9 * i]);
+  if (position) {
+    mx.p0 = Vec3d(r.p0[0], r.p0[1], r.p0[2]);
+    const size_t tz = size_t(T) * Z;
+    std::vector<float> mup(tz * 3), sp(tz * 9);
+    position_components(v, mup.data(), sp.data());
+    mx.m.resize(tz);
+    mx.sigma_dp.resize(tz);
+    mx.mu_p.resize(tz);
+    mx.sigma_p.resize(tz);
+    const double f = model.shape.velocity_factor;
+    for (size_t i = 0; i < tz; ++i) {
+      mx.m[i] = Vec3d(r.m[3 * i], r.m[3 * i + 1], r.m[3 * i + 2]);
+      mx.sigma_dp[i] = cov_from_head(r.wp + 6 * i, 1.0 / f);
+      mx.mu_p[i] = Vec3d(mup[3 * i], mup[3 * i + 1], mup[3 * i + 2]);
+      mx.sigma_p[i] = mat(&sp[9 * i]);
+    }
+  }
+  return d;
+}
+
+MotronMixture MotronPoseForecaster::mixture(const PoseSequence& history, int steps) const {
+  return impl_->run(history, steps, skeleton_.num_joints())->mix;
+}
+
+Forecast MotronPoseForecaster::predict(const PoseSequence& history, int steps) const {
+  const int J = skeleton_.num_joints();
+  std::shared_ptr<MotronDistribution> d = impl_->run(history, steps, J);
+  const MotronMixture& mx = d->mix;
+  Forecast f;
+  f.point.resize(steps, J);
+  f.modes.assign(mx.Z, PoseSequence());
+  for (PoseSequence& s : f.modes) s.resize(steps, J);
+  f.mode_weights = mx.pi;
+  for (int t = 0; t < steps; ++t) {
+    for (int n = 0; n < mx.N; ++n) {
+      const int j = mx.node_joint[n];
+      f.point.pose(t)[j] = mx.weighted_mean(t, n);
+      // The decoder never renormalises (spec 1.1); the metrics want rotations.
+      for (int k = 0; k < mx.Z; ++k)
+        f.modes[k].pose(t)[j] = quat_normalized<double>(mx.mu[mx.at(t, n, k)]);
+    }
+    Vec3d mean_p = Vec3d::Zero();
+    for (int k = 0; k < mx.Z; ++k) {
+      const Vec3d pk = mx.position ? mx.mu_p[size_t(t) * mx.Z + k] : d->last_root;
+      f.modes[k].root_translation[t] = pk;
+      mean_p += mx.pi[k] * pk;  // the mixture mean (spec 13.4), not the quaternion W-Mean
+    }
+    f.point.root_translation[t] = mx.position ? mean_p : d->last_root;
+  }
+  f.distribution = d;
+  return f;
+}
+
+Model<float> model_from_checkpoint(const Checkpoint& ckpt, const std::string& path) {
+  Model<float> model(net_shape(ckpt.model, ckpt.skeleton));
+  params_from_blocks(ckpt.params, &model, path);
+  return model;
+}
+
+}  // namespace motron

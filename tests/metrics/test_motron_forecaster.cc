@@ -1,0 +1,194 @@
+// The Motron adapter: W-Mean, NLL against the training loss, sampling statistics, modes in the
+// evaluator, and a checkpoint round trip. Small random networks on the H3.6M skeleton.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "motron/error.h"
+#include "motron/eval/evaluator.h"
+#include "motron/eval/motron_forecaster.h"
+#include "motron/model/model_setup.h"
+#include "test_util.h"
+
+namespace motron {
+namespace {
+
+ModelConfig tiny_config(int Z) {
+  ModelConfig c;
+  c.skeleton = "h36m";
+  c.fps = 25;
+  c.history = 6;
+  c.horizon = 5;
+  c.latent = Z;
+  c.encoder_hidden = c.bottleneck = c.decoder_hidden = 8;
+  c.output_size = 8;
+  return c;
+}
+
+Model<float> tiny_model(const ModelConfig& c, uint64_t seed) {
+  Model<float> m(net_shape(c, h36m_skeleton()));
+  init_model(m, seed);
+  return m;
+}
+
+// A slowly moving H3.6M clip at 25 Hz.
+Clip wave_clip(int frames) {
+  Clip c;
+  c.skeleton = h36m_skeleton();
+  c.fps = 25;
+  c.source = "wave";
+  c.resize(frames);
+  for (int f = 0; f < frames; ++f)
+    for (int j = 1; j < c.num_joints(); ++j)
+      if (!c.skeleton.is_static[j])
+        c.rotation(f, j) = quat_exp<double>(
+            Vec3d(0.3 * std::sin(0.1 * f + j), 0.2 * std::cos(0.07 * f + 2 * j), 0.1 * j / 32.0));
+  return c;
+}
+
+TEST(MotronMixture, WeightedMeanFollowsSpec54) {
+  MotronMixture m;
+  m.T = 1;
+  m.N = 1;
+  m.Z = 2;
+  const Quatd a = quat_identity<double>();
+  const Quatd b = quat_axis_angle<double>(Vec3d::UnitZ(), 0.6);
+  m.mu = {a, b};
+  m.pi = {1.0, 0.0};
+  EXPECT_NEAR(std::abs(m.weighted_mean(0, 0).dot(a)), 1.0, 1e-12);  // one-hot: that mode
+  m.pi = {0.5, 0.5};
+  const Quatd mid = quat_axis_angle<double>(Vec3d::UnitZ(), 0.3);
+  EXPECT_NEAR(std::abs(m.weighted_mean(0, 0).dot(mid)), 1.0, 1e-12);  // slerp midpoint
+  m.mu = {a, -b};  // an input's sign does not matter
+  EXPECT_NEAR(std::abs(m.weighted_mean(0, 0).dot(mid)), 1.0, 1e-12);
+  m.pi = {0.3, 0.7};
+  EXPECT_EQ(m.ml_mode(), 1);
+}
+
+TEST(MotronForecaster, NllEqualsTheTrainingLossAndModesAreConsistent) {
+  const ModelConfig cfg = tiny_config(3);
+  const Model<float> model = tiny_model(cfg, 5);
+  const Clip clip = wave_clip(40);
+  const MotronPoseForecaster motron(model, clip.skeleton, cfg.history, cfg.horizon);
+  const PoseSequence hist = slice_clip(clip, 10, cfg.history);
+  const PoseSequence truth = slice_clip(clip, 10 + cfg.history, cfg.horizon);
+  const Forecast f = motron.predict(hist, cfg.horizon);
+  ASSERT_EQ(f.modes.size(), 3u);
+  EXPECT_NEAR(std::accumulate(f.mode_weights.begin(), f.mode_weights.end(), 0.0), 1.0, 1e-6);
+  const std::vector<int> nodes = clip.skeleton.dynamic_joints();
+  for (int j = 0; j < clip.num_joints(); ++j)
+    if (clip.skeleton.is_static[j]) {
+      EXPECT_EQ(f.point.pose(2)[j], quat_identity<double>()) << j;
+    }
+  // The modes are the network's integrated means, the point their W-Mean.
+  const MotronMixture mx = motron.mixture(hist, cfg.horizon);
+  EXPECT_NEAR(std::abs(f.modes[1].pose(3)[nodes[4]].dot(mx.mu[mx.at(3, 4, 1)].normalized())), 1.0,
+              1e-12);
+  EXPECT_NEAR(std::abs(f.point.pose(3)[nodes[4]].dot(mx.weighted_mean(3, 4))), 1.0, 1e-12);
+
+  // sum_t NLL_t = the training loss of this one window (spec 4.4 without the 1e-3 scale).
+  const std::vector<double> ll = f.distribution->log_likelihood_per_step(truth);
+  ASSERT_EQ(ll.size(), size_t(cfg.horizon));
+  Forecaster<float> net(model, cfg.history, cfg.horizon);
+  Workspace<float> ws = net.make_workspace();
+  std::vector<float> q(size_t(cfg.history) * nodes.size() * 4),
+      y(size_t(cfg.horizon) * nodes.size() * 4);
+  for (int s = 0; s < cfg.history; ++s)
+    for (size_t n = 0; n < nodes.size(); ++n)
+      for (int c = 0; c < 4; ++c)
+        q[(s * nodes.size() + n) * 4 + c] = float(hist.pose(s)[nodes[n]][c]);
+  for (int t = 0; t < cfg.horizon; ++t)
+    for (size_t n = 0; n < nodes.size(); ++n)
+      for (int c = 0; c < 4; ++c)
+        y[(t * nodes.size() + n) * 4 + c] = float(truth.pose(t)[nodes[n]][c]);
+  net.forecast(q.data(), nullptr, ws);
+  MixtureLossWorkspace<float> lws;
+  const float loss =
+      mixture_loss(mixture_view(model, ws), MixtureTargets<float>{y.data(), nullptr}, lws);
+  EXPECT_NEAR(-std::accumulate(ll.begin(), ll.end(), 0.0), loss, 1e-4 * std::abs(loss) + 1e-4);
+  // Integrated covariances grow: Sigma_t = Sigma^dq_t + R Sigma_{t-1} R^T.
+  for (int t = 1; t < cfg.horizon; ++t)
+    EXPECT_GT(mx.sigma[mx.at(t, 0, 0)].trace(), mx.sigma[mx.at(t - 1, 0, 0)].trace());
+}
+
+TEST(MotronForecaster, SamplesHaveTheClosedFormCovariance) {
+  const ModelConfig cfg = tiny_config(1);  // one mode: pi = 1
+  Model<float> model = tiny_model(cfg, 9);
+  // Small, uncorrelated increments: to_cov weights 0, sigma = exp(-4), rho = 0.
+  const TGLinearBlock& tc = model.layout.to_cov;
+  for (int i = 0; i < tc.types * tc.out * tc.in; ++i) model.params[tc.W + i] = 0.f;
+  for (int k = 0; k < tc.types; ++k)
+    for (int c = 0; c < 6; ++c) model.params[tc.b + k * 6 + c] = c < 3 ? -4.f : 0.f;
+  const Clip clip = wave_clip(40);
+  const MotronPoseForecaster motron(model, clip.skeleton, cfg.history, cfg.horizon);
+  const PoseSequence hist = slice_clip(clip, 3, cfg.history);
+  const MotronMixture mx = motron.mixture(hist, cfg.horizon);
+  const Forecast f = motron.predict(hist, cfg.horizon);
+  const int S = 4000, node = 2, joint = clip.skeleton.dynamic_joints()[node];
+  const std::vector<PoseSequence> s = f.distribution->sample(S, 77);
+  ASSERT_EQ(s.size(), size_t(S));
+  for (int t : {0, 4}) {
+    const Mat3d expect = mx.sigma[mx.at(t, node, 0)];
+    Mat3d cov = Mat3d::Zero();
+    Vec3d mean = Vec3d::Zero();
+    for (const PoseSequence& x : s) {
+      const Vec3d e =
+          quat_log<double>(quat_mul(x.pose(t)[joint], quat_conj(mx.mu[mx.at(t, node, 0)])));
+      mean += e / S;
+      cov += e * e.transpose() / S;
+    }
+    EXPECT_LT(mean.norm(), 0.1 * std::sqrt(expect.trace()));
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(cov(a, a), expect(a, a), 0.1 * expect(a, a)) << t;
+  }
+  EXPECT_NEAR(mx.sigma_dq[mx.at(0, node, 0)](0, 0), std::exp(-8.0), 1e-6);
+  // Same seed, same samples; static joints stay at the identity.
+  const std::vector<PoseSequence> again = f.distribution->sample(3, 77);
+  EXPECT_EQ(again[1].rotations, s[1].rotations);
+  EXPECT_EQ(s[0].pose(1)[5], quat_identity<double>());
+}
+
+TEST(MotronForecaster, BestOfNInTheEvaluator) {
+  const ModelConfig cfg = tiny_config(5);
+  const Model<float> model = tiny_model(cfg, 21);
+  const Clip clip = wave_clip(60);
+  const MotronPoseForecaster motron(model, clip.skeleton, cfg.history, cfg.horizon);
+  std::vector<EvalWindow> windows;
+  for (int p = cfg.history - 1; p + cfg.horizon < 60; p += 7) windows.push_back({0, p, "wave"});
+  EvalOptions opt;
+  opt.steps = cfg.horizon;
+  opt.samples = 8;
+  MetricTable table;
+  evaluate_windows({&clip}, windows, {&motron}, opt, &table);
+  const auto A = MetricTable::Average::kOverActions;
+  auto time_avg = [&](const std::string& method, const std::string& metric) {
+    double s = 0;
+    for (int t = 1; t <= cfg.horizon; ++t) s += table.value(method, "wave", metric, t, A);
+    return s / cfg.horizon;
+  };
+  for (const char* metric : {"mae_l2", "mpjpe_mm"}) {
+    EXPECT_LE(time_avg("bo5", metric), time_avg("bo3", metric) + 1e-12) << metric;
+    EXPECT_LE(time_avg("bo3", metric), time_avg("mlmode", metric) + 1e-12) << metric;
+    EXPECT_TRUE(std::isfinite(time_avg("wmean", metric)));
+  }
+  for (const char* metric : {"nll", "kde_nll", "apd", "ade", "fde"})
+    EXPECT_TRUE(std::isfinite(time_avg("motron", metric))) << metric;
+}
+
+TEST(MotronForecaster, CheckpointRoundTrip) {
+  const ModelConfig cfg = tiny_config(3);
+  const Model<float> model = tiny_model(cfg, 3);
+  Checkpoint ck;
+  ck.model = cfg;
+  ck.skeleton = h36m_skeleton();
+  ck.params = params_to_blocks(model);
+  const std::string path = test::scratch_dir("motron_forecaster") + "/tiny.ckpt";
+  save_checkpoint(path, ck);
+  const Model<float> back = model_from_checkpoint(load_checkpoint(path), path);
+  EXPECT_EQ(back.params, model.params);
+  const Skeleton dynamic_root = h36m_skeleton(true);  // 21 nodes against the model's 20
+  EXPECT_THROW(MotronPoseForecaster(back, dynamic_root, cfg.history, cfg.horizon), Error);
+}
+
+}  // namespace
+}  // namespace motron

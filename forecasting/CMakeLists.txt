@@ -31,4 +31,5 @@ target_sources(motron_forecasting PRIVATE
   src/eval/forecaster.cc
   src/eval/baselines.cc
   src/eval/evaluator.cc
+  src/eval/motron_forecaster.cc
 )

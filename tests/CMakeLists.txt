@@ -59,6 +59,7 @@ motron_add_test(test_distribution
 motron_add_test(test_metrics
   SOURCES metrics/test_pose_metrics.cc metrics/test_sample_metrics.cc metrics/test_windows.cc
     metrics/test_evaluator.cc
+    metrics/test_motron_forecaster.cc
   LIBS motron_forecasting)
 target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

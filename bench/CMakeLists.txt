@@ -3,6 +3,9 @@
 add_executable(bench_loss bench_loss.cc)
 target_link_libraries(bench_loss PRIVATE benchmark::benchmark motron_forecasting)
 
+add_executable(bench_train bench_train.cc ${CMAKE_SOURCE_DIR}/cli/aligned_new.cc)
+target_link_libraries(bench_train PRIVATE benchmark::benchmark motron_forecasting)
+
 add_executable(bench_replay bench_replay.cc)
 target_link_libraries(bench_replay PRIVATE benchmark::benchmark motron_sim)
 target_compile_definitions(bench_replay PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

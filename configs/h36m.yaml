@@ -24,9 +24,10 @@ train:
   val_data:
     - ../../shared/data/h36m/S6
   batch_size: 32
-  # The reference trains 4 epochs over (subjects x actions x subactions x 2 phases x mirror)
-  # windows; `motron-sim train` prints the windows per epoch at start.
-  iterations: 40000
+  # 4 epochs as in the reference: S1, S7, S8, S9, S11 x actions x subactions x 2 phases x
+  # mirror give 555,780 windows of 75 frames (printed by `motron-sim train` at start), i.e.
+  # 4 * 555,780 / 32 = 69,473 batches.
+  iterations: 69500
   learning_rate: 1.0e-3
   beta1: 0.9
   beta2: 0.999

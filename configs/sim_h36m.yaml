@@ -24,7 +24,7 @@ train:
   val_data:
     - ../../shared/data/h36m/S6
   batch_size: 32
-  iterations: 40000
+  iterations: 69500       # 4 epochs of the 555,780 windows, as configs/h36m.yaml
   mirror: true
   yaw_augment: true
   seed: 52345

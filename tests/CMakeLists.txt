@@ -78,12 +78,20 @@ foreach(render_test test_render_io test_render_scene)
   gtest_discover_tests(${render_test} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS no_sanitize)
 endforeach()
 
+motron_add_test(test_clip_ops_io
+  SOURCES forecasting/test_clip_ops.cc forecasting/test_clip_io.cc
+  LIBS motron_forecasting)
+
 motron_add_test(test_sim_import_bvh
   SOURCES sim/test_import_bvh.cc
   LIBS motron_sim)
 
 motron_add_test(test_sim_import_h36m
   SOURCES sim/test_import_h36m.cc
+  LIBS motron_sim)
+
+motron_add_test(test_sim_clip_mirror
+  SOURCES sim/test_clip_mirror.cc
   LIBS motron_sim)
 
 motron_add_test(test_sim_import_malformed

@@ -187,6 +187,23 @@ MirrorFrames estimate_mirror_frames(const Clip& clip) {
   mf.reflection[0] = Mat3d::Identity();
   mf.reflection[0](axis, axis) = -1;
 
+  // A rig whose zero pose is mirror-symmetric under the root's reflection (every offset is the
+  // reflection of its partner's, in direction) mirrors with that one reflection for every joint:
+  // exact and independent of the motion (H3.6M: the spec's (w, x, -y, -z) rule).
+  bool rest_symmetric = true;
+  for (int j = 1; j < J && rest_symmetric; ++j) {
+    const Vec3d a = s.offsets[j], b = mf.reflection[0] * s.offsets[s.mirror[j]];
+    if (a.norm() < 1e-9 || b.norm() < 1e-9)
+      rest_symmetric = a.norm() < 1e-9 && b.norm() < 1e-9;
+    else
+      rest_symmetric = a.normalized().dot(b.normalized()) > std::cos(10 * M_PI / 180);
+  }
+  mf.from_rest_pose = rest_symmetric;
+  if (rest_symmetric) {
+    mf.reflection.assign(J, mf.reflection[0]);
+    return mf;
+  }
+
   for (int j = 1; j < J; ++j) {
     const int m = s.mirror[j];
     if (m < j) continue;  // set with its partner

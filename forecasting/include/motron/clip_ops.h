@@ -43,6 +43,7 @@ Clip rotate_about_vertical(const Clip& clip, double angle, const Vec3d& pivot = 
 // so S_j differs per joint there.
 struct MirrorFrames {
   std::vector<Mat3d> reflection;  // S_j per joint; S_{mirror(j)} = S_j^T
+  bool from_rest_pose = false;    // true: one reflection for all joints, no data used
 };
 
 struct MirrorPlane {
@@ -50,12 +51,16 @@ struct MirrorPlane {
   Vec3d point = Vec3d::Zero();    // a point on the plane
 };
 
-// Estimates S_j for a skeleton from a clip of it (any clip: rounding to a signed permutation
-// absorbs pose asymmetries below 45 degrees per joint). The root's S comes from the offsets of
-// its mirrored children; every other joint's S is the signed permutation that maps its partner's
-// child offsets onto its own and best fits S_j ~ L_j^T S_parent L_{mirror(j)} summed over frames
-// (L = local rotation matrix), i.e. a mirror-symmetric pose on average. Throws motron::Error if
-// the mirror map does not respect the tree (parent of a mirror must be the mirror of the parent).
+// Estimates S_j for a skeleton. The root's S reflects the root axis along which its mirrored
+// children are separated. If the skeleton's zero pose is mirror-symmetric under that reflection
+// (every offset is, in direction, the reflection of its partner's; true for H3.6M), every joint
+// gets the root's S: exact, the clip's motion is not used. Otherwise (Bandai) each joint's S is
+// the signed permutation that maps its partner's child offsets onto its own and best fits
+// S_j ~ L_j^T S_parent L_{mirror(j)} summed over the clip's frames (L = local rotation matrix),
+// i.e. a mirror-symmetric pose on average; rounding absorbs asymmetries below 45 degrees per
+// joint. For such skeletons estimate once from a neutral clip (a walk) and reuse the frames.
+// Throws motron::Error if the mirror map does not respect the tree (parent of a mirror must be
+// the mirror of the parent).
 MirrorFrames estimate_mirror_frames(const Clip& clip);
 
 // The body's sagittal plane at frame 0: vertical, through the root, normal along the root's

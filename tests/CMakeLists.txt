@@ -44,6 +44,10 @@ motron_add_test(test_training_run
   SOURCES training/test_train_run.cc ${CMAKE_SOURCE_DIR}/cli/aligned_new.cc
   LIBS motron_cli_train)
 
+motron_add_test(test_training_data
+  SOURCES training/test_training_data.cc
+  LIBS motron_sim)
+
 motron_add_test(test_sim_humanoid
   SOURCES sim/test_mjcf_humanoid.cc sim/test_replay.cc
   LIBS motron_sim)

@@ -13,3 +13,7 @@ target_compile_definitions(bench_replay PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURC
 
 add_executable(bench_forecaster bench_forecaster.cc)
 target_link_libraries(bench_forecaster PRIVATE benchmark::benchmark motron_forecasting)
+
+add_executable(bench_render bench_render.cc)
+target_link_libraries(bench_render PRIVATE benchmark::benchmark motron_render)
+target_compile_definitions(bench_render PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

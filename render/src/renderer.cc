@@ -58,8 +58,8 @@ ForecastRenderer::ForecastRenderer(const mjModel* model, const HumanoidBinding& 
   vis.global.offheight = opts_.height;
   if (opts_.preset == Preset::kFast) {
     vis.quality.offsamples = 0;
-    vis.quality.numslices = 12;
-    vis.quality.numstacks = 8;
+    vis.quality.numslices = 10;
+    vis.quality.numstacks = 4;
     vis.quality.numquads = 2;
   } else {
     vis.quality.offsamples = 4;
@@ -68,7 +68,16 @@ ForecastRenderer::ForecastRenderer(const mjModel* model, const HumanoidBinding& 
     vis.quality.shadowsize = std::max(vis.quality.shadowsize, 4096);
   }
   for (int g = 0; g < model_->ngeom; ++g) {
-    if (model_->geom_type[g] == mjGEOM_PLANE) model_has_floor_ = true;
+    if (model_->geom_type[g] == mjGEOM_PLANE) {
+      model_has_floor_ = true;
+      // A plane's third size is its rendering grid spacing: "20 20 0.1" draws up to 200 x 200
+      // quads, the largest single cost of a fast frame on llvmpipe. 16 quads a side keep the
+      // lighting smooth enough for previews.
+      mjtNum* size = model_->geom_size + 3 * g;
+      if (opts_.preset == Preset::kFast && size[2] > 0) {
+        size[2] = std::max(size[2], std::max(size[0], size[1]) / 8);
+      }
+    }
     if (binding_.is_human_body(model_->geom_bodyid[g])) ++human_geoms_;
   }
 

@@ -21,6 +21,8 @@ add_executable(motron-sim
   verb_demo.cc
   verb_train.cc
   verb_model_info.cc
+  verb_info.cc
+  verb_convert.cc
   aligned_new.cc
 )
 target_link_libraries(motron-sim PRIVATE motron_sim motron_forecasting CLI11::CLI11)

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   motron::cli::add_demo_verb(app);
   motron::cli::add_train_verb(app);
   motron::cli::add_model_info_verb(app);
+  motron::cli::add_info_verb(app);
+  motron::cli::add_convert_verb(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,5 +15,7 @@ void add_replay_verb(CLI::App& app);    // verb_replay.cc
 void add_demo_verb(CLI::App& app);      // verb_demo.cc
 void add_train_verb(CLI::App& app);       // verb_train.cc
 void add_model_info_verb(CLI::App& app);  // verb_model_info.cc
+void add_info_verb(CLI::App& app);        // verb_info.cc
+void add_convert_verb(CLI::App& app);     // verb_convert.cc
 
 }  // namespace motron::cli

@@ -114,3 +114,6 @@ gtest_discover_tests(test_sim_import_all DISCOVERY_TIMEOUT 60
 # Runs build-*/motron-sim itself.
 motron_add_test(test_cli_replay SOURCES cli/test_cli_replay.cc)
 add_dependencies(test_cli_replay motron-sim)
+
+motron_add_test(test_cli_import SOURCES cli/test_cli_import.cc LIBS motron_forecasting)
+add_dependencies(test_cli_import motron-sim)

@@ -366,6 +366,33 @@ TEST(Network, ForecastMatchesBatchedForwardAndIsThreadSafe) {
   }
 }
 
+TEST(Network, LargerWorkspaceGivesSameGradients) {
+  const NetShape s = tiny_shape(true);
+  const Model<double> m = random_model<double>(s, 3);
+  const int B = 2, H = 4, T = 2;
+  const auto q = random_rotations(B, H, s.joints, 4);
+  const auto p = random_positions(B, H, 5);
+  GraphCache<double> gc;
+  prepare_graphs(m, 6, gc);
+  auto grads = [&](int Bmax, int Tmax) {
+    Workspace<double> ws(s, Bmax, H, Tmax, true);
+    // A first, larger call leaves stale values behind that must not matter.
+    if (Bmax > B) {
+      const auto q3 = random_rotations(Bmax, H, s.joints, 6);
+      const auto p3 = random_positions(Bmax, H, 7);
+      forward(m, gc, NetInput<double>{Bmax, H, Tmax, q3.data(), p3.data()}, ws);
+    }
+    forward(m, gc, NetInput<double>{B, H, T, q.data(), p.data()}, ws);
+    std::vector<double> c_mu(ws.mu.size(), 0.3), c_w(ws.w.size(), -0.1), c_m(ws.m.size(), 0.2);
+    std::vector<double> g(m.layout.total, 0);
+    backward(m, gc, ws, OutputGrads<double>{nullptr, nullptr, c_mu.data(), c_w.data(), c_m.data()},
+             g.data());
+    return g;
+  };
+  const auto g1 = grads(B, T), g2 = grads(3, 5);
+  EXPECT_LT(test::rel_error(g1, g2), 1e-13);
+}
+
 TEST(Network, RejectsBadInputs) {
   const NetShape s = tiny_shape(true);
   const Model<double> m = random_model<double>(s, 1);

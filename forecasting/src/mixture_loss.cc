@@ -48,7 +48,10 @@ struct MixtureLossScratch {
   std::vector<PosCell<S>> pos;          // [T][Z] for the current b
   std::vector<S> gamma;                 // [T][Z] responsibilities of the current (b, n) or b
   std::vector<S> logpi, pi, gamma_sum;  // [Z]
-  std::vector<S> ex, th;                // exp and tanh of the current b's raw covariance outputs
+  // exp and tanh of the current b's raw covariance outputs. Aligned storage, so that Eigen's
+  // SIMD kernels split the work the same way on every call and the results do not depend on
+  // where the heap placed the buffer (bit-reproducible training).
+  std::vector<S, Eigen::aligned_allocator<S>> ex, th;
 };
 
 template <typename S>

@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/LU>
+
 #include "motron/model/distribution.h"
 #include "motron/model/gaussian3.h"
 #include "motron/quat.h"
@@ -326,6 +328,56 @@ TEST(Distribution, PositionMixtureMean) {
         for (int k = 0; k < 3; ++k) e += pi[b * 3 + k] * mup[3 * ((b * 3 + t) * 3 + k) + c];
         EXPECT_NEAR(p[3 * (b * 3 + t) + c], e, 1e-14);
       }
+}
+
+// The loss's per-(t, n) log-likelihoods agree with a mixture built from rotation_covariances and
+// position_components: the two modules describe the same distribution.
+TEST(Distribution, CovariancesAgreeWithLossLogLikelihoods) {
+  const int B = 2, T = 4, N = 3, Z = 3;
+  Outputs o(B, T, N, Z, 0.1, 109);
+  const MixtureView<double> v = o.view();
+  std::mt19937_64 rng(9);
+  std::vector<double> yq(size_t(B) * T * N * 4), yp(size_t(B) * T * 3);
+  for (size_t i = 0; i < yq.size() / 4; ++i)
+    Eigen::Map<Quatd>{&yq[4 * i]} =
+        quat_mul(quat_exp(random_vec(rng, 0.2)), Quatd(Eigen::Map<const Quatd>(&o.mu[4 * i * Z])));
+  for (double& x : yp) x = std::normal_distribution<double>(0.0, 1.0)(rng);
+  std::vector<double> llq(size_t(B) * T * N), llp(size_t(B) * T);
+  MixtureLossWorkspace<double> ws;
+  const MixtureLogLik<double> ll{llq.data(), llp.data()};
+  mixture_loss<double>(v, MixtureTargets<double>{yq.data(), yp.data()}, ws, nullptr, &ll);
+  std::vector<double> Sig(size_t(B) * T * N * Z * 9), mup(size_t(B) * T * Z * 3),
+      Sigp(size_t(B) * T * Z * 9), pi(B * Z);
+  rotation_covariances(v, Sig.data());
+  position_components(v, mup.data(), Sigp.data());
+  mixture_weights(o.logits.data(), B, Z, pi.data());
+  auto density = [](const Vec3d& e, const Mat3d& S) {
+    return std::exp(-0.5 * e.dot(S.inverse() * e)) /
+           std::sqrt(std::pow(2 * M_PI, 3) * S.determinant());
+  };
+  for (int b = 0; b < B; ++b)
+    for (int t = 0; t < T; ++t) {
+      for (int n = 0; n < N; ++n) {
+        const size_t btn = (size_t(b) * T + t) * N + n;
+        const Quatd y = Eigen::Map<const Quatd>(&yq[4 * btn]);
+        double acc = 0;
+        for (int k = 0; k < Z; ++k) {
+          const Quatd mu = Eigen::Map<const Quatd>(&o.mu[4 * (btn * Z + k)]);
+          acc += pi[b * Z + k] * density(quat_log(quat_mul(y, quat_conj(mu))),
+                                         Mat3d(Eigen::Map<const RowMat3>(&Sig[9 * (btn * Z + k)])));
+        }
+        EXPECT_NEAR(llq[btn], std::log(acc), 1e-10 * std::abs(std::log(acc)) + 1e-12);
+      }
+      double acc = 0;
+      for (int k = 0; k < Z; ++k) {
+        const size_t i = (size_t(b) * T + t) * Z + k;
+        acc +=
+            pi[b * Z + k] * density(Vec3d(Eigen::Map<const Vec3d>(&yp[3 * (size_t(b) * T + t)])) -
+                                        Vec3d(Eigen::Map<const Vec3d>(&mup[3 * i])),
+                                    Mat3d(Eigen::Map<const RowMat3>(&Sigp[9 * i])));
+      }
+      EXPECT_NEAR(llp[size_t(b) * T + t], std::log(acc), 1e-10 * std::abs(std::log(acc)) + 1e-12);
+    }
 }
 
 // ---------------------------------------------------------------- W-Mean (spec 5.4)

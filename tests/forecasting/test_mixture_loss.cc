@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "motron/error.h"
 #include "motron/model/gaussian3.h"
 #include "motron/model/mixture_loss.h"
 #include "motron/quat.h"
@@ -539,6 +540,50 @@ TEST(MixtureLoss, BatchDivisorSplitsABatch) {
                                 nullptr, 4);
   };
   EXPECT_NEAR(half(0) + half(2), whole, 1e-12 * std::abs(whole));
+}
+
+// One workspace reused across shapes (growing and shrinking) gives the same results as a fresh
+// one: no state leaks between calls.
+TEST(MixtureLoss, WorkspaceReuseAcrossShapes) {
+  const Problem small(1, 2, 2, 2, true, 81), big(3, 5, 4, 4, true, 82);
+  auto run = [](const Problem& pr, MixtureLossWorkspace<double>& ws, std::vector<double>& gw) {
+    MixtureView<double> v;
+    v.B = pr.B, v.T = pr.T, v.N = pr.N, v.Z = pr.Z;
+    v.logits = pr.logits.data(), v.q0 = pr.q0.data(), v.dq = pr.dq.data(), v.mu = pr.mu.data();
+    v.w = pr.w.data(), v.p0 = pr.p0.data(), v.m = pr.m.data(), v.wp = pr.wp.data();
+    v.velocity_factor = pr.f;
+    std::vector<double> gl(pr.logits.size());
+    gw.assign(pr.w.size(), 0.0);
+    MixtureGradients<double> g;
+    g.logits = gl.data();
+    g.w = gw.data();
+    return mixture_loss<double>(v, MixtureTargets<double>{pr.target.data(), pr.target_p.data()}, ws,
+                                &g);
+  };
+  MixtureLossWorkspace<double> shared, fresh1, fresh2;
+  std::vector<double> a1, a2, b1, b2;
+  const double ls1 = run(small, shared, a1), lb1 = run(big, shared, b1);
+  const double ls2 = run(small, shared, a2), lb2 = run(big, fresh1, b2);
+  EXPECT_EQ(ls1, ls2);
+  EXPECT_EQ(lb1, lb2);
+  EXPECT_EQ(a1, a2);
+  EXPECT_EQ(b1, b2);
+  std::vector<double> c;
+  EXPECT_EQ(run(small, fresh2, c), ls1);
+}
+
+TEST(MixtureLoss, RejectsMissingInputs) {
+  const Problem pr(1, 2, 2, 2, true, 83);
+  MixtureView<double> v;
+  v.B = 1, v.T = 2, v.N = 2, v.Z = 2;
+  v.logits = pr.logits.data(), v.q0 = pr.q0.data(), v.dq = pr.dq.data(), v.w = pr.w.data();
+  MixtureLossWorkspace<double> ws;
+  const MixtureTargets<double> y{pr.target.data(), nullptr};
+  EXPECT_THROW(mixture_loss<double>(v, y, ws), Error);  // mu missing
+  v.mu = pr.mu.data();
+  EXPECT_NO_THROW(mixture_loss<double>(v, y, ws));
+  v.p0 = pr.p0.data();  // position without m, wp and target
+  EXPECT_THROW(mixture_loss<double>(v, y, ws), Error);
 }
 
 }  // namespace

@@ -107,6 +107,7 @@ struct Workspace<S>::Impl {
       dE, dmix, dmixE;
   std::vector<Mat<S>> dGsched;
   Mat<S> dG_enc0, dG_enc, dG_fc, dG_lat, dG_dec0, dG_q, dG_cov;
+  Mat<S> gtmp[5];  // N x N scratch of the graph gradients
 
   // Decoder per-step buffers: slot of step t.
   S* slot(V& buf, int t, size_t per) { return buf.data() + size_t(t % dslots) * per; }
@@ -160,6 +161,7 @@ Workspace<S>::Workspace(const NetShape& s, int max_batch, int history, int max_h
     w.dGsched.assign(max_horizon, Mat<S>::Zero(w.Nn, w.Nn));
     for (Mat<S>* m : {&w.dG_enc0, &w.dG_enc, &w.dG_fc, &w.dG_lat, &w.dG_dec0, &w.dG_q, &w.dG_cov})
       m->setZero(w.Nn, w.Nn);
+    for (Mat<S>& m : w.gtmp) m.setZero(w.Nn, w.Nn);
   }
 }
 
@@ -672,9 +674,13 @@ void backward(const Model<S>& model, const GraphCache<S>& gc, Workspace<S>& ws,
                  w.X0.data(), w.dpre.data(), static_cast<S*>(nullptr), false, B);
 
   // Graph matrices: back through the row normalisation (and the decoder's schedule).
+  // Scratch N x N matrices live in the workspace: assignments of equal size do not allocate.
+  Mat<S>&Gint = w.gtmp[0], &dGint = w.gtmp[1], &carry = w.gtmp[2], &dM = w.gtmp[3],
+  &dGta = w.gtmp[4];
   auto graph_grad = [&](const Mat<S>& dGhat, size_t off) {
-    const Mat<S> Gint = internal_graph(P + off, grp);
-    Mat<S> dGint = Mat<S>::Zero(Nn, Nn);
+    for (int a = 0; a < Nn; ++a)
+      for (int b = 0; b < Nn; ++b) Gint(a, b) = P[off + size_t(grp.perm[a]) * Nn + grp.perm[b]];
+    dGint.setZero();
     rownorm_backward(Gint, dGhat, dGint);
     scatter_graph_grad(dGint, grp, Gr + off);
   };
@@ -685,20 +691,19 @@ void backward(const Model<S>& model, const GraphCache<S>& gc, Workspace<S>& ws,
   graph_grad(w.dG_dec0, L.dec0.G);
   graph_grad(w.dG_q, L.fc_q.G);
   graph_grad(w.dG_cov, L.fc_cov.G);
-  {
-    Mat<S> carry = w.dGsched[T - 1];
-    Mat<S> dGta = Mat<S>::Zero(Nn, Nn);
-    for (int t = T - 1; t >= 1; --t) {
-      Mat<S> dM = Mat<S>::Zero(Nn, Nn);
-      rownorm_backward(gc.dec_pre[t], carry, dM);  // dec[t] = rownorm(dec[t-1] + G_ta)
-      dGta += dM;
-      carry = w.dGsched[t - 1] + dM;
-    }
-    Mat<S> dG0 = Mat<S>::Zero(Nn, Nn);
-    rownorm_backward(gc.dec_pre[0], carry, dG0);
-    scatter_graph_grad(dG0, grp, Gr + L.dec_gru.G);
-    scatter_graph_grad(dGta, grp, Gr + L.dec_gru.Gta);
+  // Decoder schedule, reverse: dec[t] = rownorm(dec[t-1] + G_ta), dec[0] = rownorm(G).
+  carry = w.dGsched[T - 1];
+  dGta.setZero();
+  for (int t = T - 1; t >= 1; --t) {
+    dM.setZero();
+    rownorm_backward(gc.dec_pre[t], carry, dM);
+    dGta += dM;
+    carry = w.dGsched[t - 1] + dM;
   }
+  dGint.setZero();
+  rownorm_backward(gc.dec_pre[0], carry, dGint);
+  scatter_graph_grad(dGint, grp, Gr + L.dec_gru.G);
+  scatter_graph_grad(dGta, grp, Gr + L.dec_gru.Gta);
 }
 
 template <typename S>

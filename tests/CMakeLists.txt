@@ -67,6 +67,10 @@ motron_add_test(test_metrics
   LIBS motron_forecasting)
 target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Runs build-*/motron-sim evaluate and forecast.
+motron_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cc LIBS motron_forecasting)
+add_dependencies(test_cli_evaluate motron-sim)
+
 # Off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one llvmpipe
 # thread, so the suite does not oversubscribe the 2 cores) and carry LeakSanitizer suppressions
 # for Mesa and LLVM only (tests/render/render_test_env.h). no_sanitize until the sanitizer run
@@ -117,3 +121,9 @@ add_dependencies(test_cli_replay motron-sim)
 
 motron_add_test(test_cli_import SOURCES cli/test_cli_import.cc LIBS motron_forecasting)
 add_dependencies(test_cli_import motron-sim)
+
+motron_add_test(test_metrics
+  SOURCES metrics/test_pose_metrics.cc metrics/test_sample_metrics.cc metrics/test_windows.cc
+    metrics/test_evaluator.cc
+  LIBS motron_forecasting)
+target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -33,16 +33,3 @@ target_sources(motron_forecasting PRIVATE
   src/eval/evaluator.cc
   src/eval/motron_forecaster.cc
 )
-
-# Metrics, baselines, test-window protocols and the evaluator (spec 8).
-target_sources(motron_forecasting PRIVATE
-  src/metrics/pose_metrics.cc
-  src/metrics/sample_metrics.cc
-  src/metrics/best_of_n.cc
-  src/metrics/metric_table.cc
-  src/eval/numpy_random.cc
-  src/eval/windows.cc
-  src/eval/forecaster.cc
-  src/eval/baselines.cc
-  src/eval/evaluator.cc
-)

@@ -121,9 +121,3 @@ add_dependencies(test_cli_replay motron-sim)
 
 motron_add_test(test_cli_import SOURCES cli/test_cli_import.cc LIBS motron_forecasting)
 add_dependencies(test_cli_import motron-sim)
-
-motron_add_test(test_metrics
-  SOURCES metrics/test_pose_metrics.cc metrics/test_sample_metrics.cc metrics/test_windows.cc
-    metrics/test_evaluator.cc
-  LIBS motron_forecasting)
-target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -130,6 +130,28 @@ TEST(TrainRun, ResumeWithAnotherModelIsRefused) {
   }
 }
 
+TEST(TrainRun, SigtermFinishesTheIterationAndWritesACheckpoint) {
+  const std::string exe = std::string(MOTRON_BINARY_DIR) + "/motron-sim";
+  if (!std::filesystem::exists(exe)) GTEST_SKIP() << "motron-sim not built";
+  const std::string dir = test::scratch_dir("train_sigterm");
+  // 10^6 iterations would take hours: only the signal can end this run early.
+  const std::string cmd = "sh -c '" + exe + " train " + kTiny + " --iterations 1000000 --out " +
+                          dir + " > " + dir + "/log.txt 2>&1 & pid=$!; sleep 1; kill -TERM $pid;" +
+                          " wait $pid'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const Checkpoint c = load_checkpoint(dir + "/ckpt_last.bin");
+  EXPECT_GE(c.training.iteration, 1);
+  EXPECT_LT(c.training.iteration, 1000000);
+  char name[32];
+  std::snprintf(name, sizeof name, "/ckpt_%06lld.bin",
+                static_cast<long long>(c.training.iteration));
+  EXPECT_TRUE(std::filesystem::exists(dir + name)) << name;
+  std::ifstream in(dir + "/log.txt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("interrupted at iteration"), std::string::npos) << ss.str();
+}
+
 size_t config_parameter_count(const std::string& name) {
   const ConfigFile cfg = load_config_yaml(test::source_path("configs/" + name));
   return ParamLayout(net_shape(cfg.model, config_skeleton(cfg))).total;

@@ -26,6 +26,8 @@ add_executable(motron-sim
   aligned_new.cc
 )
 target_link_libraries(motron-sim PRIVATE motron_sim motron_forecasting CLI11::CLI11)
+# Off-screen rendering for `motron-sim render` (OSMesa only; see render/CMakeLists.txt).
+target_link_libraries(motron-sim PRIVATE motron_render)
 target_link_libraries(motron-sim PRIVATE motron_cli_train)
 # ./build/motron-sim, where the README says it is.
 set_target_properties(motron-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"motron-sim: MuJoCo simulation and data augmentation for Motron motion forecasting"};
   app.require_subcommand(1);
   motron::cli::add_version_verb(app);
+  motron::cli::add_render_verb(app);
   motron::cli::add_evaluate_verb(app);
   motron::cli::add_forecast_verb(app);
   motron::cli::add_humanoid_verb(app);

@@ -8,6 +8,7 @@ namespace motron::cli {
 
 // Registration functions, one per verb file.
 void add_version_verb(CLI::App& app);
+void add_render_verb(CLI::App& app);     // verb_render.cc
 void add_evaluate_verb(CLI::App& app);  // verb_evaluate.cc
 void add_forecast_verb(CLI::App& app);  // verb_forecast.cc
 void add_humanoid_verb(CLI::App& app);  // verb_humanoid.cc

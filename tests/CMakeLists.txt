@@ -73,8 +73,8 @@ add_dependencies(test_cli_evaluate motron-sim)
 
 # Off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one llvmpipe
 # thread, so the suite does not oversubscribe the 2 cores) and carry LeakSanitizer suppressions
-# for Mesa and LLVM only (tests/render/render_test_env.h). no_sanitize until the sanitizer run
-# of these tests is checked.
+# for Mesa and LLVM only (tests/render/render_test_env.h); they pass under ASan+UBSan with leak
+# detection, so they are labelled `render`, not no_sanitize.
 foreach(render_test test_render_io test_render_scene)
   add_executable(${render_test} render/${render_test}.cc)
   target_include_directories(${render_test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -83,7 +83,7 @@ foreach(render_test test_render_io test_render_scene)
     MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}"
     MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${render_test} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS no_sanitize)
+  gtest_discover_tests(${render_test} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
 endforeach()
 
 motron_add_test(test_clip_ops_io

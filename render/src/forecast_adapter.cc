@@ -94,16 +94,20 @@ ForecastFrame forecast_frame(const PoseForecaster& forecaster, const Clip& clip,
 }
 
 Forecast BaselineMixtureForecaster::predict(const PoseSequence& history, int steps) const {
-  const Forecast cv = ConstantVelocityForecaster().predict(history, steps);
-  PoseSequence last1;
-  last1.joints = history.joints;
-  last1.rotations.assign(history.pose(history.frames() - 1),
-                         history.pose(history.frames() - 1) + history.joints);
-  last1.root_translation = {history.root_translation.back()};
-  const Forecast zv = ZeroVelocityForecaster().predict(last1, steps);
+  const ConstantVelocityForecaster cv;
+  const Forecast full = cv.predict(history, steps);
+  // Half velocity: constant velocity from a history whose older pose is moved halfway to the
+  // newer one (slerp), so that the increment is halved.
+  PoseSequence half = history;
+  const int n = history.frames();
+  for (int j = 0; j < history.joints; ++j) {
+    half.pose(n - 2)[j] = quat_slerp<double>(history.pose(n - 2)[j], history.pose(n - 1)[j], 0.5);
+  }
+  half.root_translation[n - 2] =
+      0.5 * (history.root_translation[n - 2] + history.root_translation[n - 1]);
   Forecast f;
-  f.point = cv.point;
-  f.modes = {cv.point, zv.point};
+  f.point = full.point;
+  f.modes = {full.point, cv.predict(half, steps).point};
   f.mode_weights = {0.6, 0.4};
   return f;
 }

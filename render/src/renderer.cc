@@ -339,11 +339,12 @@ void ForecastRenderer::draw_overlay(const ForecastFrame* f, const mjData* state)
     width = std::max(width, w);
   }
   // mjr_label draws a filled rectangle with centred text, at pixel coordinates.
-  const int pad = 6, right_margin = 6, top_margin = 6;
+  const int pad = 6, right_margin = 6, bottom_margin = 6;
   width += 2 * pad;
   for (size_t i = 0; i < lines.size(); ++i) {
+    // Bottom right, so that it never collides with the top-left block whatever the label.
     const mjrRect rect = {opts_.width - width - right_margin,
-                          opts_.height - top_margin - (int(i) + 1) * line_h, width, line_h};
+                          bottom_margin + int(lines.size() - 1 - i) * line_h, width, line_h};
     const auto& c = lines[i].second;
     mjr_label(rect, mjFONT_NORMAL, lines[i].first.c_str(), 0.12f, 0.12f, 0.12f, 0.75f, c[0], c[1],
               c[2], &con_);
@@ -370,6 +371,18 @@ void ForecastRenderer::render(mjData* state, const ForecastFrame* forecast, Imag
   if (scn_.ngeom + extra > scn_.maxgeom) {
     ensure_capacity(extra);
     mjv_updateScene(model_, state, &opt_, &pert_, &cam_, mjCAT_ALL, &scn_);
+  }
+  if (opts_.recolour_human) {
+    // One neutral colour for the real human, whatever the model says, so that no ghost colour
+    // can be mistaken for it.
+    for (int i = 0; i < scn_.ngeom; ++i) {
+      mjvGeom& g = scn_.geoms[i];
+      if (g.objtype != mjOBJ_GEOM || !binding_.is_human_body(model_->geom_bodyid[g.objid]))
+        continue;
+      if (g.category != mjCAT_DYNAMIC || g.transparent) continue;
+      for (int c = 0; c < 4; ++c) g.rgba[c] = opts_.human_rgba[c];
+      g.texid = -1;
+    }
   }
   const bool quality = opts_.preset == Preset::kQuality;
   scn_.flags[mjRND_SHADOW] = quality;

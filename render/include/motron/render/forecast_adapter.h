@@ -36,12 +36,13 @@ ForecastFrame forecast_frame(const PoseForecaster& forecaster, const Clip& clip,
                              const ForecastRequest& request);
 
 // A stand-in forecaster for testing the renderer without a trained model: two fixed-weight
-// "modes", constant velocity (weight 0.6) and zero velocity (weight 0.4), from the baselines.
+// "modes", constant velocity (weight 0.6) and half that velocity (weight 0.4), both from the
+// constant-velocity baseline.
 // It is not a probabilistic forecast; the weights only exercise the opacity mapping.
 class BaselineMixtureForecaster : public PoseForecaster {
  public:
   std::string name() const override {
-    return "baseline: constant velocity 0.6 / zero velocity 0.4";
+    return "baseline: constant velocity 0.6 / half velocity 0.4";
   }
   int history_frames() const override { return 2; }
   Forecast predict(const PoseSequence& history, int steps) const override;

@@ -63,6 +63,10 @@ struct RenderOptions {
   double sample_radius = 0.015;      // sampled-pose dots, metres
   double occluded_radius = 0.085;    // occlusion markers, metres (wider than the limbs)
   std::array<float, 4> occluded_rgba = {0.95f, 0.05f, 0.05f, 1.0f};
+  // Draw the replayed human in `human_rgba` (opaque), so that its colour never resembles a
+  // mode's; false keeps the model's own colours.
+  bool recolour_human = true;
+  std::array<float, 4> human_rgba = {0.85f, 0.80f, 0.75f, 1.0f};
 };
 
 class ForecastRenderer {

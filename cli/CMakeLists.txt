@@ -12,6 +12,7 @@ target_link_libraries(motron_cli_train PUBLIC motron_cli_config motron_sim Threa
 # The motron-sim program: one verb per file, each registering its subcommand.
 add_executable(motron-sim
   main.cc
+  verb_render.cc
   eval_data.cc
   verb_evaluate.cc
   verb_forecast.cc

@@ -24,7 +24,8 @@ train:
     - ../../shared/data/h36m/S9
     - ../../shared/data/h36m/S11
   batch_size: 32
-  iterations: 100000      # the reference runs 10 epochs
+  # 10 epochs as in the reference: 461,628 windows of 125 frames (mirrored) -> 144,259 batches.
+  iterations: 144300
   curriculum_iterations: 10000
   mirror: true
   seed: 52345

@@ -111,6 +111,12 @@ TEST(ImportMalformed, EveryBadInputIsAnErrorNamingTheFile) {
   inf_bvh.replace(first_value, 1, "inf");
   write_file(dir + "/inf.bvh", inf_bvh);
   write_file(dir + "/empty.bvh", "");
+  // A non-root joint whose position channels vary (a stretchy bone): refused, not averaged.
+  std::string stretchy = bvh;
+  const size_t spine_x = stretchy.find(" 15.7357 ", first_value);
+  ASSERT_NE(spine_x, std::string::npos);
+  stretchy.replace(spine_x, 9, " 25.7357 ");
+  write_file(dir + "/stretchy.bvh", stretchy);
   std::filesystem::create_directories(dir + "/folder.bvh");
 
   expect_error(dir + "/truncated.bvh", {dir + "/truncated.bvh", "end of file"});
@@ -120,6 +126,7 @@ TEST(ImportMalformed, EveryBadInputIsAnErrorNamingTheFile) {
   expect_error(dir + "/nan.bvh", {dir + "/nan.bvh"});
   expect_error(dir + "/inf.bvh", {dir + "/inf.bvh"});
   expect_error(dir + "/empty.bvh", {dir + "/empty.bvh", "empty"});
+  expect_error(dir + "/stretchy.bvh", {dir + "/stretchy.bvh", "'Spine'", "vary by 10"});
   expect_error(dir + "/folder.bvh", {dir + "/folder.bvh", "directory"});
   expect_error(dir + "/missing.bvh", {dir + "/missing.bvh", "no such file"});
 

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "motron/error.h"
+#include "motron/render/forecast_adapter.h"
 #include "motron/render/forecast_frame.h"
 #include "motron/render/image.h"
 #include "motron/render/video_writer.h"
@@ -146,6 +147,66 @@ TEST(RenderIo, MissingFfmpegIsAClearError) {
   } else {
     unsetenv("MOTRON_FFMPEG");
   }
+}
+
+}  // namespace
+}  // namespace motron::render
+
+namespace motron::render {
+namespace {
+
+Clip line_clip() {
+  // Two joints; the root walks along +x at 1 m/s and the child turns about z at 1 rad/s.
+  Clip c;
+  c.skeleton.name = "line";
+  c.skeleton.joints = {"root", "tip"};
+  c.skeleton.parents = {-1, 0};
+  c.skeleton.offsets = {Vec3d::Zero(), Vec3d(0, 0, 0.5)};
+  c.skeleton.is_static = {false, false};
+  c.skeleton.mirror = {0, 1};
+  c.fps = 50;
+  c.source = "line";
+  c.resize(101);
+  for (int f = 0; f <= 100; ++f) {
+    c.root_translation[f] = Vec3d(f / 50.0, 0, 1);
+    c.rotation(f, 1) = quat_axis_angle<double>(Vec3d(0, 0, 1), f / 50.0);
+  }
+  return c;
+}
+
+TEST(RenderForecastAdapter, ClipPoseInterpolates) {
+  const Clip c = line_clip();
+  const Pose p = clip_pose_at(c, 0.51);  // between frames 25 and 26
+  EXPECT_NEAR(p.root_translation.x(), 0.51, 1e-12);
+  EXPECT_NEAR(quat_log(p.local[1]).z(), 0.51, 1e-9);
+  EXPECT_NEAR(clip_pose_at(c, 99).root_translation.x(), 2.0, 1e-12);  // clamped to the end
+  const PoseSequence h = history_at(c, 1.0, 3, 25);
+  ASSERT_EQ(h.frames(), 3);
+  EXPECT_NEAR(h.root_translation[0].x(), 0.92, 1e-12);
+  EXPECT_NEAR(h.root_translation[2].x(), 1.0, 1e-12);
+}
+
+TEST(RenderForecastAdapter, BaselineModesAtEachHorizon) {
+  const Clip c = line_clip();
+  const BaselineMixtureForecaster fc;
+  ForecastRequest req;
+  req.horizons_s = {0.5, 0.3};
+  req.model_fps = 25;
+  const ForecastFrame f = forecast_frame(fc, c, 1.0, req);
+  EXPECT_EQ(f.frame, 50);
+  ASSERT_EQ(f.horizons.size(), 2u);
+  EXPECT_NEAR(f.horizons[0].horizon_s, 0.52, 1e-12);  // 12.5 steps round to 13
+  EXPECT_NEAR(f.horizons[1].horizon_s, 0.32, 1e-12);  // 7.5 -> 8
+  const HorizonGhosts& h = f.horizons[0];
+  ASSERT_EQ(h.modes.size(), 2u);
+  EXPECT_DOUBLE_EQ(h.modes[0].probability, 0.6);
+  EXPECT_DOUBLE_EQ(h.modes[1].probability, 0.4);
+  // Constant velocity: 1 m/s and 1 rad/s carried on for 0.52 s; half velocity: half of it.
+  EXPECT_NEAR(h.modes[0].pose.root_translation.x(), 1.52, 1e-9);
+  EXPECT_NEAR(quat_log(h.modes[0].pose.local[1]).z(), 1.52, 1e-6);
+  EXPECT_NEAR(h.modes[1].pose.root_translation.x(), 1.26, 1e-9);
+  EXPECT_NEAR(quat_log(h.modes[1].pose.local[1]).z(), 1.26, 1e-6);
+  EXPECT_TRUE(h.samples.empty());  // no distribution to sample from
 }
 
 }  // namespace

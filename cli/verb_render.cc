@@ -63,11 +63,14 @@ void run_render(const RenderArgs& a) {
     const Checkpoint ckpt = load_checkpoint(a.checkpoint);
     require_skeleton(ckpt, clip.skeleton, a.clip);
     request.model_fps = ckpt.model.fps;
+    char fps_buf[32];
+    std::snprintf(fps_buf, sizeof(fps_buf), "%g", ckpt.model.fps);
+    const std::string fps_text = fps_buf;
     for (double h : request.horizons_s) {
       if (std::lround(h * ckpt.model.fps) > ckpt.model.horizon) {
         throw Error("--horizons-ms: " + std::to_string(int(h * 1000)) +
                     " ms is beyond the model's " + std::to_string(ckpt.model.horizon) +
-                    " steps at " + std::to_string(ckpt.model.fps) + " Hz");
+                    " steps at " + fps_text + " Hz");
       }
     }
     forecaster = std::make_unique<MotronPoseForecaster>(model_from_checkpoint(ckpt, a.checkpoint),

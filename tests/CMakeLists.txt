@@ -72,9 +72,9 @@ motron_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cc LIBS motron_f
 add_dependencies(test_cli_evaluate motron-sim)
 
 # Off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one llvmpipe
-# thread, so the suite does not oversubscribe the 2 cores) and carry LeakSanitizer suppressions
-# for Mesa and LLVM only (tests/render/render_test_env.h); they pass under ASan+UBSan with leak
-# detection, so they are labelled `render`, not no_sanitize.
+# thread, so the suite does not oversubscribe the 2 cores); motron_render carries LeakSanitizer
+# suppressions for Mesa and LLVM only (render/src/gl_context.cc). They pass under ASan+UBSan with
+# leak detection, so they are labelled `render`, not no_sanitize.
 foreach(render_test test_render_io test_render_scene)
   add_executable(${render_test} render/${render_test}.cc)
   target_include_directories(${render_test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -85,6 +85,14 @@ foreach(render_test test_render_io test_render_scene)
     MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${render_test} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
 endforeach()
+# Runs build-*/motron-sim render on a demo clip.
+add_executable(test_render_cli render/test_render_cli.cc)
+target_include_directories(test_render_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_render_cli PRIVATE motron_render GTest::gtest_main)
+target_compile_definitions(test_render_cli PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}" MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_render_cli motron-sim)
+gtest_discover_tests(test_render_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
 
 motron_add_test(test_clip_ops_io
   SOURCES forecasting/test_clip_ops.cc forecasting/test_clip_io.cc

@@ -43,3 +43,11 @@ std::string OsMesaContext::renderer_string() {
 }
 
 }  // namespace motron::render
+
+// LeakSanitizer: Mesa (libOSMesa, its gallium/llvmpipe driver, glapi) and LLVM's JIT keep some
+// allocations until exit. Every program that renders links this file, so sanitizer builds of the
+// tests and of motron-sim suppress those libraries (and only those: a leak in motron's own code
+// is still reported). Unused without the sanitizer.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa\nleak:libgallium\nleak:libLLVM\nleak:libglapi\n";
+}

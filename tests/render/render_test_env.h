@@ -11,9 +11,4 @@ inline const bool kSingleThreadedLlvmpipe = (setenv("LP_NUM_THREADS", "1", 0), t
 
 }  // namespace motron::test
 
-// LeakSanitizer: Mesa (libOSMesa, its gallium/llvmpipe driver, glapi) and LLVM's JIT keep some
-// allocations until exit. Only those libraries are suppressed, so a leak in motron's code still
-// fails a sanitizer run. Unused without the sanitizer.
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libOSMesa\nleak:libgallium\nleak:libLLVM\nleak:libglapi\n";
-}
+// LeakSanitizer suppressions for Mesa and LLVM live in render/src/gl_context.cc.

@@ -154,6 +154,9 @@ TEST(RenderScene, HumanIsDrawnInTheMiddle) {
 TEST(RenderScene, ZeroProbabilityGhostLeavesImageUnchanged) {
   Scene s;
   ForecastRenderer r(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast));
+  // In the sanitizer build the very first frame of a context differs from later identical
+  // frames in a few dozen pixels (Mesa's first draw); compare steady-state frames only.
+  r.render(s.data.get());
   const Image plain = r.render(s.data.get());
   ForecastFrame f;
   HorizonGhosts h;
@@ -162,7 +165,9 @@ TEST(RenderScene, ZeroProbabilityGhostLeavesImageUnchanged) {
   f.horizons.push_back(h);
   const Image ghosted = r.render(s.data.get(), &f);
   EXPECT_EQ(r.last_ghost_geoms(), 0);
-  EXPECT_EQ(plain.rgb, ghosted.rgb);  // byte-equal
+  EXPECT_TRUE(plain.rgb == ghosted.rgb)  // byte-equal
+      << differing_pixels(ghosted, plain, 0) << " pixels differ; see "
+      << keep(plain, "zero_p_plain") << " and " << keep(ghosted, "zero_p_ghosted");
   // The same ghost with a small probability does show.
   f.horizons[0].modes[0].probability = 0.05;
   RenderOptions abs = fixed_camera_options(Preset::kFast);

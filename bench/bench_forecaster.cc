@@ -3,6 +3,8 @@
 //                      E=Bt=Hd=96, O=128, Z=5, H=50, T=25), random weights, 1 thread.
 //   BM_TrainStep/B     forward + mixture loss + backward at batch B, T'=25, 1 thread.
 //   *Position          the same for the simulator's model (dynamic root + position node).
+//   BM_Sample1000      drawing 1000 sampled trajectories (spec 5.2) for one input, after the
+//                      forecast (Arg 0) or including it (Arg 1).
 // Counters: GFLOP per query (forward GEMM/mixing flops, counted analytically), achieved
 // GFLOP/s and its fraction of a nominal 40 GFLOP/s per-core peak; samples/s for training.
 #include <benchmark/benchmark.h>
@@ -10,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "motron/model/distribution.h"
 #include "motron/model/mixture_loss.h"
 #include "motron/model/network.h"
 #include "motron/quat.h"
@@ -130,9 +133,32 @@ void train_bench(benchmark::State& state, bool position) {
 void BM_TrainStep(benchmark::State& state) { train_bench(state, false); }
 void BM_TrainStepPosition(benchmark::State& state) { train_bench(state, true); }
 
+// 1000 sampled trajectories [1000][T][N][4] for one input window (H3.6M config).
+void BM_Sample1000(benchmark::State& state) {
+  const bool include_forecast = state.range(0) != 0;
+  const NetShape s = bench_shape(false);
+  Model<float> model(s);
+  init_model(model, 1);
+  const Forecaster<float> fc(model, kH, kT);
+  Workspace<float> ws = fc.make_workspace();
+  const auto q = inputs_q(1, kH, s.joints, 2);
+  fc.forecast(q.data(), nullptr, ws);
+  const int S = 1000;
+  std::vector<float> samples(size_t(S) * kT * s.joints * 4);
+  uint64_t seed = 1;
+  for (auto _ : state) {
+    if (include_forecast) fc.forecast(q.data(), nullptr, ws);
+    sample_mixture(mixture_view(model, ws), S, seed++, samples.data(), nullptr, nullptr);
+    benchmark::DoNotOptimize(samples.data());
+  }
+  state.counters["trajectories/s"] =
+      benchmark::Counter(double(S) * state.iterations(), benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_Forecast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ForecastPosition)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrainStep)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Sample1000)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrainStepPosition)->Arg(32)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace

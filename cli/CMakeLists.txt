@@ -20,6 +20,7 @@ add_executable(motron-sim
   verb_humanoid.cc
   verb_replay.cc
   verb_demo.cc
+  verb_export_model.cc
   verb_train.cc
   verb_model_info.cc
   verb_info.cc

@@ -99,15 +99,21 @@ std::string resolve(const std::string& p, const std::filesystem::path& base) {
   return (base / fp).lexically_normal().string();
 }
 
-}  // namespace
-
-ConfigFile parse_config_yaml(const std::string& text, const std::string& path) {
-  YAML::Node root;
+// Returns the node instead of assigning it to a default-constructed one: yaml-cpp 0.7's
+// Node::operator= on a default node reads a destroyed temporary (AddressSanitizer reports
+// stack-use-after-scope in Node::Type()).
+YAML::Node load_yaml(const std::string& text, const std::string& path) {
   try {
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw file_error(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML: " + e.msg);
   }
+}
+
+}  // namespace
+
+ConfigFile parse_config_yaml(const std::string& text, const std::string& path) {
+  const YAML::Node root = load_yaml(text, path);
   if (!root.IsMap()) throw file_error(path, 0, "expected the sections 'model:' and 'train:'");
 
   ConfigFile cfg;
@@ -130,7 +136,8 @@ ConfigFile parse_config_yaml(const std::string& text, const std::string& path) {
                        "unknown section '" + section + "' (expected 'model' or 'train')");
     }
     section_lines[section] = line_of(it->first);
-    const YAML::Node& body = it->second;
+    // A copy: it->second belongs to a temporary the iterator hands out (a reference would dangle).
+    const YAML::Node body = it->second;
     if (!body.IsMap())
       throw file_error(path, line_of(it->first), "section '" + section + "' must be a mapping");
     std::map<std::string, bool> present;

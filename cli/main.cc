@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   motron::cli::add_model_info_verb(app);
   motron::cli::add_info_verb(app);
   motron::cli::add_convert_verb(app);
+  motron::cli::add_export_model_verb(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

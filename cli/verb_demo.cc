@@ -1,6 +1,7 @@
 // motron-sim demo: the project's main job on shipped defaults. Runs a fixed sequence of stages on
-// the demo clips under assets/mocap; today the only stage is kinematic replay. Later stages
-// (rendering a video, the robot scenario) append to demo_stages().
+// the demo clips under assets/mocap: kinematic replay, then a rendered forecast video (the shipped
+// Motron model's probability-weighted modes over the clip) for every clip whose skeleton the
+// model was trained on. Later stages (the robot scenario) append to demo_stages().
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -8,7 +9,9 @@
 #include <vector>
 
 #include "motron/error.h"
+#include "motron/model/checkpoint.h"
 #include "motron/sim/mocap_import.h"
+#include "render_run.h"
 #include "replay_common.h"
 #include "verbs.h"
 
@@ -21,6 +24,8 @@ namespace fs = std::filesystem;
 struct DemoContext {
   std::string source_dir;
   std::vector<std::string> clip_paths;  // sorted
+  std::string model_path;               // shipped forecaster
+  std::string out_dir;                  // videos and contact sheets
 };
 
 struct DemoStage {
@@ -45,20 +50,64 @@ void replay_stage(const DemoContext& ctx) {
   }
 }
 
+std::string stem_of(const std::string& path) {
+  std::string n = fs::path(path).filename().string();
+  for (const char* ext : {".gz", ".bvh", ".txt", ".mclip"}) {
+    const std::string e = ext;
+    if (n.size() > e.size() && n.compare(n.size() - e.size(), e.size(), e) == 0)
+      n.resize(n.size() - e.size());
+  }
+  return n;
+}
+
+void forecast_video_stage(const DemoContext& ctx) {
+  if (!fs::exists(ctx.model_path)) throw Error(ctx.model_path + ": shipped model not found");
+  const Checkpoint model = load_checkpoint(ctx.model_path);
+  int rendered = 0;
+  for (const std::string& path : ctx.clip_paths) {
+    const Clip clip = sim::import_clip(path);
+    if (clip.skeleton.signature() != model.skeleton.signature()) {
+      std::printf("skip %s: %d-joint skeleton, the model is for '%s' (%d joints)\n",
+                  fs::path(path).filename().c_str(), clip.num_joints(),
+                  model.skeleton.name.c_str(), model.skeleton.num_joints());
+      continue;
+    }
+    RenderArgs a;
+    a.clip = path;
+    a.checkpoint = ctx.model_path;
+    a.out = (fs::path(ctx.out_dir) / stem_of(path)).string();
+    a.video = (fs::path(a.out) / "forecast.mp4").string();
+    a.no_png = true;
+    run_render(a);
+    ++rendered;
+  }
+  if (rendered == 0) throw Error("no demo clip matches the shipped model's skeleton");
+}
+
 std::vector<DemoStage> demo_stages() {
-  return {{"kinematic replay", replay_stage}};
+  return {{"kinematic replay", replay_stage}, {"forecast video", forecast_video_stage}};
 }
 
 }  // namespace
 
 void add_demo_verb(CLI::App& app) {
   CLI::App* cmd =
-      app.add_subcommand("demo", "Run the shipped demo: replay the demo clips under assets/mocap");
+      app.add_subcommand("demo", "Run the shipped demo: replay the clips under assets/mocap, then render the shipped forecaster's modes over them to MP4 and contact sheets");
   auto mocap_dir = std::make_shared<std::string>();
+  auto model = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>("out/demo");
   cmd->add_option("--mocap-dir", *mocap_dir, "Folder of demo clips (default: assets/mocap)");
-  cmd->callback([mocap_dir] {
+  cmd->add_option("--model", *model,
+                  "Forecaster checkpoint (default: models/motron_sim_bandai.ckpt, shipped)");
+  cmd->add_option("--out", *out, "Folder for the forecast videos and contact sheets")
+      ->capture_default_str();
+  cmd->callback([mocap_dir, model, out] {
     DemoContext ctx;
     ctx.source_dir = source_dir();
+    ctx.model_path = model->empty()
+                         ? (fs::path(ctx.source_dir) / "models" / "motron_sim_bandai.ckpt").string()
+                         : *model;
+    ctx.out_dir = *out;
     const fs::path dir =
         mocap_dir->empty() ? fs::path(ctx.source_dir) / "assets" / "mocap" : fs::path(*mocap_dir);
     std::error_code ec;

@@ -17,6 +17,7 @@
 #include "motron/render/renderer.h"
 #include "motron/render/video_writer.h"
 #include "motron/sim/mocap_import.h"
+#include "render_run.h"
 #include "replay_common.h"
 #include "verbs.h"
 
@@ -24,22 +25,15 @@ namespace motron::cli {
 
 namespace {
 
-struct RenderArgs {
-  std::string clip, checkpoint, out, video, humanoid, preset = "fast", camera = "tracking";
-  std::string opacity = "relative";
-  bool baseline = false, no_png = false;
-  std::vector<double> horizons_ms = {500, 1000};
-  int width = 640, height = 480, samples = 0, sheet_frames = 12;
-  double from_ms = 0, to_ms = -1, fps = 25;
-  uint64_t seed = 1;
-};
-
 render::OpacityMapping parse_opacity(const std::string& s) {
   if (s == "relative") return render::OpacityMapping::kRelativeToMax;
   if (s == "absolute") return render::OpacityMapping::kAbsolute;
   if (s == "spec") return render::OpacityMapping::kSpecFigure;
   throw Error("--opacity: unknown mapping '" + s + "' (expected relative, absolute or spec)");
 }
+
+
+}  // namespace
 
 void run_render(const RenderArgs& a) {
   namespace fs = std::filesystem;
@@ -152,8 +146,6 @@ void run_render(const RenderArgs& a) {
   if (video) std::printf("  video:     %s\n", a.video.c_str());
   std::printf("  sheet:     %s (%zu frames)\n", sheet_path.c_str(), sheet.size());
 }
-
-}  // namespace
 
 void add_render_verb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(

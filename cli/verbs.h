@@ -18,5 +18,6 @@ void add_train_verb(CLI::App& app);       // verb_train.cc
 void add_model_info_verb(CLI::App& app);  // verb_model_info.cc
 void add_info_verb(CLI::App& app);        // verb_info.cc
 void add_convert_verb(CLI::App& app);     // verb_convert.cc
+void add_export_model_verb(CLI::App& app);  // verb_export_model.cc
 
 }  // namespace motron::cli

@@ -117,9 +117,11 @@ struct Workspace<S>::Impl {
 template <typename S>
 Workspace<S>::Workspace(const NetShape& s, int max_batch, int history, int max_horizon,
                         bool training)
-    : Bmax_(max_batch), H_(history), Tmax_(max_horizon), training_(training), impl_(new Impl) {
+    : Bmax_(max_batch), H_(history), Tmax_(max_horizon), training_(training), impl_(nullptr) {
+  // Checked before the allocation: impl_ is a raw pointer, so a throw after it would leak.
   if (history < 2) throw Error("network: history must be at least 2 frames (spec 3.3)");
   if (max_batch < 1 || max_horizon < 1) throw Error("network: batch and horizon must be >= 1");
+  impl_ = new Impl;
   Impl& w = *impl_;
   w.Nn = s.nodes(), w.J = s.joints, w.Bmax = max_batch, w.H = history, w.Tmax = max_horizon;
   w.Z = s.Z, w.E = s.E, w.Bt = s.Bt, w.Hd = s.Hd, w.O = s.O;

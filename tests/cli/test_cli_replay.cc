@@ -1,5 +1,7 @@
 // The humanoid, replay and demo verbs, run as the user would run them.
 #include <gtest/gtest.h>
+
+#include <filesystem>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,31 +13,6 @@
 
 namespace motron::test {
 namespace {
-
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(MOTRON_BINARY_DIR) + "/motron-sim " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The number after `key` on its line of the summary.
 double field(const std::string& out, const std::string& key) {
@@ -74,9 +51,20 @@ TEST(CliReplay, ExplicitHumanoidOfAnotherSkeletonIsAnError) {
   EXPECT_EQ(run_cli("replay /no/such/clip.bvh").status, 2);
 }
 
-TEST(CliDemo, ReplaysEveryShippedClip) {
-  const CliRun r = run_cli("demo");
+TEST(CliDemo, ReplaysEveryShippedClipAndRendersTheForecast) {
+  const std::string out = scratch_dir("cli_demo");
+  const CliRun r = run_cli("demo --out " + out);
   ASSERT_EQ(r.status, 0) << r.out;
+  // The forecast stage renders the clip the shipped model was trained for (the set-2 walk) and
+  // skips the two 26-joint set-1 clips.
+  EXPECT_NE(r.out.find("forecast video (3 clips)"), std::string::npos) << r.out;
+  const std::string video = out + "/dataset-2_walk_normal_001/forecast.mp4";
+  const std::string sheet = out + "/dataset-2_walk_normal_001/contact_sheet.png";
+  ASSERT_TRUE(std::filesystem::exists(video)) << r.out;
+  ASSERT_TRUE(std::filesystem::exists(sheet)) << r.out;
+  EXPECT_GT(std::filesystem::file_size(video), 10000u);
+  EXPECT_GT(std::filesystem::file_size(sheet), 10000u);
+  EXPECT_EQ(r.out.find("skip dataset-2_walk"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("kinematic replay (3 clips)"), std::string::npos) << r.out;
   size_t clips = 0;
   for (size_t at = r.out.find("clip:"); at != std::string::npos; at = r.out.find("clip:", at + 1))

@@ -148,7 +148,7 @@ void BM_Sample1000(benchmark::State& state) {
   uint64_t seed = 1;
   for (auto _ : state) {
     if (include_forecast) fc.forecast(q.data(), nullptr, ws);
-    sample_mixture(mixture_view(model, ws), S, seed++, samples.data(), nullptr, nullptr);
+    sample_mixture<float>(mixture_view(model, ws), S, seed++, samples.data(), nullptr, nullptr);
     benchmark::DoNotOptimize(samples.data());
   }
   state.counters["trajectories/s"] =

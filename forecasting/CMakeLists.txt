@@ -3,6 +3,7 @@
 add_library(motron_forecasting
   src/skeleton.cc
   src/clip.cc
+  src/atomic_file.cc
   src/clip_ops.cc
   src/clip_io.cc
   src/mixture_loss.cc

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "motron/atomic_file.h"
 #include "motron/error.h"
 #include "motron/model/config_fields.h"
 
@@ -319,23 +320,8 @@ void save_checkpoint(const std::string& path, const Checkpoint& ckpt) {
   w.u32(crc32(w.buf.data(), w.buf.size()));
 
   // Atomic: a reader (or a crash) never sees a half-written checkpoint.
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / (target.filename().string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw file_error(path, 0, "cannot open " + tmp.string() + " for writing");
-    out.write(reinterpret_cast<const char*>(w.buf.data()),
-              static_cast<std::streamsize>(w.buf.size()));
-    out.flush();
-    if (!out) throw file_error(path, 0, "write failed (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw file_error(path, 0, "cannot rename the temporary checkpoint into place");
-  }
+  write_file_atomically(path,
+                        std::string(reinterpret_cast<const char*>(w.buf.data()), w.buf.size()));
 }
 
 Checkpoint load_checkpoint(const std::string& path) {

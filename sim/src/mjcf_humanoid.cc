@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 
+#include "motron/atomic_file.h"
 #include "motron/error.h"
 #include "motron/kinematics.h"
 
@@ -305,23 +306,7 @@ std::string humanoid_mjcf(const Skeleton& s, const HumanoidOptions& opt) {
 
 void write_humanoid_mjcf(const Skeleton& s, const std::string& path, const HumanoidOptions& opt) {
   const std::string xml = humanoid_mjcf(s, opt);
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw file_error(path, 0, "cannot open for writing");
-    out << xml;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw file_error(path, 0, "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw file_error(path, 0, "cannot rename temporary file: " + ec.message());
-  }
+  write_file_atomically(path, xml);
 }
 
 }  // namespace motron::sim

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "motron/atomic_file.h"  // write_file_atomically, used by save_clip and the CLI
 #include "motron/clip.h"
 
 namespace motron {
@@ -22,9 +23,6 @@ Clip decode_clip(const std::string& bytes, const std::string& name);
 void save_clip(const Clip& clip, const std::string& path);
 // Throws motron::Error naming the file on a missing, truncated, corrupted or wrong-version file.
 Clip load_clip(const std::string& path);
-
-// Writes bytes to `path` atomically (temporary file + rename); used by save_clip.
-void write_file_atomically(const std::string& path, const std::string& bytes);
 
 // FNV-1a 64-bit over the bytes (the checksum of the format).
 uint64_t fnv1a64(const char* data, size_t size);

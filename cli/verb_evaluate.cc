@@ -36,6 +36,7 @@ struct EvaluateArgs {
   int samples = 0;
   unsigned long long seed = 0;
   bool baselines_only = false;
+  std::string sign_rule = "present-frame";
   double fps = 25.0;
   int history = 50;
   double horizon_ms = 0.0;
@@ -136,6 +137,7 @@ void run_evaluate(const EvaluateArgs& a) {
   if (ckpt && !a.baselines_only) {
     motron = std::make_unique<MotronPoseForecaster>(model_from_checkpoint(*ckpt, a.checkpoint),
                                                     ckpt->skeleton, history, horizon);
+    if (a.sign_rule == "first-frame") motron->set_sign_rule(SignRule::kFirstFrame);
     forecasters.insert(forecasters.begin(), motron.get());
   } else if (a.samples > 0) {
     std::fprintf(stderr, "evaluate: --samples needs a Motron checkpoint; ignored\n");
@@ -196,6 +198,10 @@ void add_evaluate_verb(CLI::App& app) {
                   "Sampled futures per window for KDE-NLL, APD, ADE and FDE (0 = off)");
   cmd->add_option("--seed", a->seed, "Sampling seed");
   cmd->add_option("--out", a->out, "Output folder for metrics.csv and metrics.json")->required();
+  cmd->add_option("--sign-rule", a->sign_rule,
+                  "Hemisphere of the input quaternions: present-frame (decision 12.2) or "
+                  "first-frame (the first rule, to measure the revision)")
+      ->check(CLI::IsMember({"present-frame", "first-frame"}));
   cmd->add_flag("--baselines-only", a->baselines_only,
                 "Score only the zero- and constant-velocity baselines (no checkpoint needed)");
   cmd->add_option("--fps", a->fps, "Model frame rate without a checkpoint (Hz)")

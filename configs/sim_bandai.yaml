@@ -28,6 +28,9 @@ train:
   iterations: 20000
   mirror: true
   yaw_augment: true
+  # Node dropout (decision 12.4) so that an occluded joint (identity input) raises its own
+  # predicted uncertainty instead of breaking the forecast; see models/README.md.
+  node_dropout: 0.2
   seed: 52345
   threads: 2
   checkpoint_every: 250

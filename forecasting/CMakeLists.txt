@@ -33,4 +33,5 @@ target_sources(motron_forecasting PRIVATE
   src/eval/baselines.cc
   src/eval/evaluator.cc
   src/eval/motron_forecaster.cc
+  src/eval/streaming_forecaster.cc
 )

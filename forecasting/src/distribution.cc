@@ -16,12 +16,13 @@ namespace {
 
 template <typename S>
 void require_core(const MixtureView<S>& v, const char* fn, bool need_mu, bool need_dq_w) {
-  const std::string where = fn;
+  // The message is built only on failure: a control loop calls this every step.
+  const auto where = [fn]() { return std::string(fn); };
   if (v.B <= 0 || v.T <= 0 || v.N <= 0 || v.Z <= 0)
-    throw Error(where + ": shapes must be positive");
-  if (!v.logits) throw Error(where + ": logits are required");
-  if (need_mu && !v.mu) throw Error(where + ": mu is required");
-  if (need_dq_w && (!v.dq || !v.w || !v.q0)) throw Error(where + ": q0, dq and w are required");
+    throw Error(where() + ": shapes must be positive");
+  if (!v.logits) throw Error(where() + ": logits are required");
+  if (need_mu && !v.mu) throw Error(where() + ": mu is required");
+  if (need_dq_w && (!v.dq || !v.w || !v.q0)) throw Error(where() + ": q0, dq and w are required");
 }
 
 template <typename S>
@@ -131,8 +132,16 @@ void sample_mixture(const MixtureView<S>& v, int num_samples, std::uint64_t seed
   if (pos) require_position(v, "sample_mixture");
   if (num_samples < 0) throw Error("sample_mixture: num_samples must be >= 0");
   const int B = v.B, T = v.T, N = v.N, Z = v.Z;
-  std::vector<S> pi(size_t(B) * Z);
-  mixture_weights(v.logits, B, Z, pi.data());
+  // The weights of a single forecast fit on the stack: a control loop samples every step.
+  constexpr size_t kStack = 64;
+  S stack_pi[kStack];
+  std::vector<S> heap_pi;
+  S* pi = stack_pi;
+  if (size_t(B) * Z > kStack) {
+    heap_pi.resize(size_t(B) * Z);
+    pi = heap_pi.data();
+  }
+  mixture_weights(v.logits, B, Z, pi);
   const S sd0 = S(std::sqrt(kMixtureInitialVariance));
   const S pscale = pos ? S(1) / v.velocity_factor : S(1);
   // Modes and rotation noise come from one stream, position noise from another, so the rotation

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "motron/error.h"
+#include "motron/model/window_signs.h"
 
 namespace motron {
 
@@ -95,6 +96,14 @@ void rotate_yaw(int b, double angle, bool root_is_node, TrainingBatch* out) {
   }
 }
 
+// Decision 12.2: the hemisphere is anchored at the present frame of the window, last of all
+// (after the yaw rotation, which changes w, and after node dropout has put identities in).
+void anchor_signs(int b, TrainingBatch* out) {
+  const size_t fq = size_t(out->N) * 4;
+  anchor_window_signs(out->q_hist.data() + size_t(b) * out->H * fq, out->H,
+                      out->q_target.data() + size_t(b) * out->T * fq, out->T, out->N);
+}
+
 }  // namespace
 
 BatchSampler::BatchSampler(const SequenceSet* train, const ModelConfig& model,
@@ -119,7 +128,10 @@ void BatchSampler::shuffle_epoch() {
 
 void BatchSampler::fill(const WindowRef& w, int b, TrainingBatch* out, bool augment) {
   copy_window(data_->sequences[w.sequence], w.start, b, out);
-  if (!augment) return;
+  if (!augment) {
+    anchor_signs(b, out);
+    return;
+  }
   if (cfg_.yaw_augment) rotate_yaw(b, 2 * M_PI * rng_.uniform01(), data_->root_is_node, out);
   if (cfg_.node_dropout > 0) {
     // Spec 12.4: per batch element a stretch of the last k in {1..H} history frames; each joint
@@ -135,6 +147,7 @@ void BatchSampler::fill(const WindowRef& w, int b, TrainingBatch* out, bool augm
       }
     }
   }
+  anchor_signs(b, out);
 }
 
 void BatchSampler::next_batch(int64_t iteration, TrainingBatch* out) {
@@ -186,6 +199,7 @@ std::vector<TrainingBatch> make_validation_batches(const SequenceSet& set, const
       // Evenly spaced over all windows, like the reference's linspace test indices.
       const size_t idx = M > 1 ? size_t(i * int64_t(w.size() - 1) / (M - 1)) : 0;
       copy_window(set.sequences[w[idx].sequence], w[idx].start, b, &out[c]);
+      anchor_signs(b, &out[c]);
     }
   }
   return out;

@@ -5,9 +5,20 @@
 namespace motron {
 
 void PoseSequence::resize(int frames, int num_joints) {
+  // assign() keeps the capacity, so resizing to a size held before does not allocate.
   joints = num_joints;
   rotations.assign(size_t(frames) * num_joints, quat_identity<double>());
   root_translation.assign(frames, Vec3d::Zero());
+}
+
+void ForecastDistribution::sample_into(int count, uint64_t seed, std::vector<PoseSequence>* out,
+                                       std::vector<int>* modes) const {
+  *out = sample(count, seed);
+  if (modes) modes->assign(size_t(count), -1);
+}
+
+void PoseForecaster::predict_into(const PoseSequence& history, int steps, Forecast* out) const {
+  *out = predict(history, steps);
 }
 
 PoseSequence slice_clip(const Clip& clip, int first, int count) {

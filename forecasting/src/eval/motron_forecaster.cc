@@ -8,21 +8,28 @@
 #include "motron/model/gaussian3.h"
 #include "motron/model/mixture_loss.h"
 #include "motron/model/model_setup.h"
+#include "motron/model/window_signs.h"
 
 namespace motron {
 
 Quatd MotronMixture::weighted_mean(int t, int n) const {
-  std::vector<double> qs(size_t(Z) * 4);
+  // A stack buffer for the usual mode counts keeps the control loop allocation-free.
+  constexpr int kStackModes = 16;
+  double stack[4 * kStackModes];
+  std::vector<double> heap;
+  double* qs = stack;
+  if (Z > kStackModes) {
+    heap.resize(size_t(Z) * 4);
+    qs = heap.data();
+  }
   for (int k = 0; k < Z; ++k)
     for (int c = 0; c < 4; ++c) qs[size_t(k) * 4 + c] = mu[at(t, n, k)][c];
-  return quat_weighted_mean<double>(qs.data(), pi.data(), Z);
+  return quat_weighted_mean<double>(qs, pi.data(), Z);
 }
 
 int MotronMixture::ml_mode() const {
   return int(std::max_element(pi.begin(), pi.end()) - pi.begin());
 }
-
-namespace {
 
 // The raw float outputs of one forecast (what mixture_loss reads) plus the double mixture.
 class MotronDistribution : public ForecastDistribution {
@@ -86,9 +93,23 @@ class MotronDistribution : public ForecastDistribution {
   // Spec 5.2 / decision 13.9.6 through sample_mixture (one k per sample for rotations and
   // position); static joints stay at the identity.
   std::vector<PoseSequence> sample(int count, uint64_t seed) const override {
-    std::vector<float> q(size_t(count) * T * N * 4), p(position ? size_t(count) * T * 3 : 0);
-    sample_mixture(view(), count, seed, q.data(), position ? p.data() : nullptr, nullptr);
-    std::vector<PoseSequence> out(count);
+    std::vector<PoseSequence> out;
+    sample_into(count, seed, &out, nullptr);
+    return out;
+  }
+
+  void sample_into(int count, uint64_t seed, std::vector<PoseSequence>* out_seq,
+                   std::vector<int>* modes) const override {
+    std::vector<float>& q = sample_q_;
+    std::vector<float>& p = sample_p_;
+    q.resize(size_t(count) * T * N * 4);
+    p.resize(position ? size_t(count) * T * 3 : 0);
+    sample_k_.resize(size_t(count));
+    sample_mixture(view(), count, seed, q.data(), position ? p.data() : nullptr,
+                   sample_k_.data());
+    if (modes) modes->assign(sample_k_.begin(), sample_k_.end());
+    std::vector<PoseSequence>& out = *out_seq;
+    if (int(out.size()) != count) out.resize(size_t(count));
     for (int s = 0; s < count; ++s) {
       out[s].resize(T, joints);
       for (int t = 0; t < T; ++t) {
@@ -102,12 +123,15 @@ class MotronDistribution : public ForecastDistribution {
                      : last_root;
       }
     }
-    return out;
   }
 
  private:
   mutable MixtureLossWorkspace<float> lws_;
+  mutable std::vector<float> sample_q_, sample_p_;
+  mutable std::vector<int> sample_k_;
 };
+
+namespace {
 
 Mat3d cov_from_head(const float* raw, double scale) {
   double r[6];
@@ -124,7 +148,12 @@ struct MotronPoseForecaster::Impl {
   std::unique_ptr<Forecaster<float>> net;
   std::unique_ptr<Workspace<float>> ws;
   std::vector<int> node_joint;
-  std::shared_ptr<MotronDistribution> run(const PoseSequence& history, int steps, int joints);
+  SignRule sign_rule = SignRule::kPresentFrame;
+  // Scratch reused by every query (inputs and the covariance conversions).
+  std::vector<float> q, p, sig, mup, sp;
+  // The distribution of the last predict_into(), reused when no one else holds it.
+  std::shared_ptr<MotronDistribution> reusable;
+  void run(const PoseSequence& history, int steps, int joints, MotronDistribution* d);
 };
 
 MotronPoseForecaster::MotronPoseForecaster(const Model<float>& model, const Skeleton& skeleton,
@@ -143,8 +172,8 @@ MotronPoseForecaster::MotronPoseForecaster(const Model<float>& model, const Skel
 
 MotronPoseForecaster::~MotronPoseForecaster() = default;
 
-std::shared_ptr<MotronDistribution> MotronPoseForecaster::Impl::run(const PoseSequence& history,
-                                                                    int steps, int joints) {
+void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int joints,
+                                     MotronDistribution* d) {
   const int H = net->history(), N = int(node_joint.size());
   if (history.frames() != H || history.joints != joints)
     throw Error("motron: the history does not match the model (" + std::to_string(H) +
@@ -153,21 +182,23 @@ std::shared_ptr<MotronDistribution> MotronPoseForecaster::Impl::run(const PoseSe
     throw Error("motron: " + std::to_string(steps) + " steps asked, the model forecasts at most " +
                 std::to_string(net->horizon()));
   const bool position = model.shape.position;
-  std::vector<float> q(size_t(H) * N * 4), p(size_t(H) * 3);
+  q.resize(size_t(H) * N * 4);
+  p.resize(size_t(H) * 3);
   for (int n = 0; n < N; ++n) {
     Quatd prev = Quatd::Zero();
     for (int s = 0; s < H; ++s) {
       Quatd x = history.pose(s)[node_joint[n]];
-      if (s > 0 && x.dot(prev) < 0) x = -x;  // temporal hemisphere continuity (12.2)
+      // The first rule kept the stored signs, continuous from the window's first frame.
+      if (sign_rule == SignRule::kFirstFrame && s > 0 && x.dot(prev) < 0) x = -x;
       prev = x;
       for (int c = 0; c < 4; ++c) q[(size_t(s) * N + n) * 4 + c] = float(x[c]);
     }
   }
+  if (sign_rule == SignRule::kPresentFrame) anchor_window_signs(q.data(), H, (float*)nullptr, 0, N);
   for (int s = 0; s < H; ++s)
     for (int c = 0; c < 3; ++c) p[size_t(s) * 3 + c] = float(history.root_translation[s][c]);
   const ForecastResult<float> r = net->forecast(q.data(), position ? p.data() : nullptr, *ws);
   const int Tn = r.T, Z = r.Z, T = steps;
-  auto d = std::make_shared<MotronDistribution>();
   d->T = T;
   d->N = N;
   d->Z = Z;
@@ -208,7 +239,7 @@ std::shared_ptr<MotronDistribution> MotronPoseForecaster::Impl::run(const PoseSe
   }
   // Sigma_t (spec 4.2) and the position components (spec 13.3) from the distribution module.
   const MixtureView<float> v = d->view();
-  std::vector<float> sig(tnz * 9);
+  sig.resize(tnz * 9);
   rotation_covariances(v, sig.data());
   auto mat = [](const float* x) {
     Mat3d M;
@@ -220,7 +251,8 @@ std::shared_ptr<MotronDistribution> MotronPoseForecaster::Impl::run(const PoseSe
   if (position) {
     mx.p0 = Vec3d(r.p0[0], r.p0[1], r.p0[2]);
     const size_t tz = size_t(T) * Z;
-    std::vector<float> mup(tz * 3), sp(tz * 9);
+    mup.resize(tz * 3);
+    sp.resize(tz * 9);
     position_components(v, mup.data(), sp.data());
     mx.m.resize(tz);
     mx.sigma_dp.resize(tz);
@@ -234,20 +266,42 @@ std::shared_ptr<MotronDistribution> MotronPoseForecaster::Impl::run(const PoseSe
       mx.sigma_p[i] = mat(&sp[9 * i]);
     }
   }
-  return d;
 }
 
+void MotronPoseForecaster::set_sign_rule(SignRule rule) { impl_->sign_rule = rule; }
+
 MotronMixture MotronPoseForecaster::mixture(const PoseSequence& history, int steps) const {
-  return impl_->run(history, steps, skeleton_.num_joints())->mix;
+  MotronDistribution d;
+  impl_->run(history, steps, skeleton_.num_joints(), &d);
+  return d.mix;
 }
 
 Forecast MotronPoseForecaster::predict(const PoseSequence& history, int steps) const {
-  const int J = skeleton_.num_joints();
-  std::shared_ptr<MotronDistribution> d = impl_->run(history, steps, J);
-  const MotronMixture& mx = d->mix;
   Forecast f;
+  auto d = std::make_shared<MotronDistribution>();
+  impl_->run(history, steps, skeleton_.num_joints(), d.get());
+  fill_forecast(d, steps, &f);
+  return f;
+}
+
+void MotronPoseForecaster::predict_into(const PoseSequence& history, int steps,
+                                        Forecast* out) const {
+  // Reuse the previous distribution unless a caller kept a reference to it (then it must stay
+  // as it was): only `out` and impl_ hold it in a control loop.
+  std::shared_ptr<MotronDistribution>& d = impl_->reusable;
+  if (!d || out->distribution != d || d.use_count() > 2) d = std::make_shared<MotronDistribution>();
+  out->distribution.reset();
+  impl_->run(history, steps, skeleton_.num_joints(), d.get());
+  fill_forecast(d, steps, out);
+}
+
+void MotronPoseForecaster::fill_forecast(const std::shared_ptr<MotronDistribution>& d, int steps,
+                                         Forecast* out) const {
+  const int J = skeleton_.num_joints();
+  const MotronMixture& mx = d->mix;
+  Forecast& f = *out;
   f.point.resize(steps, J);
-  f.modes.assign(mx.Z, PoseSequence());
+  if (int(f.modes.size()) != mx.Z) f.modes.resize(size_t(mx.Z));
   for (PoseSequence& s : f.modes) s.resize(steps, J);
   f.mode_weights = mx.pi;
   for (int t = 0; t < steps; ++t) {
@@ -267,7 +321,6 @@ Forecast MotronPoseForecaster::predict(const PoseSequence& history, int steps) c
     f.point.root_translation[t] = mx.position ? mean_p : d->last_root;
   }
   f.distribution = d;
-  return f;
 }
 
 Model<float> model_from_checkpoint(const Checkpoint& ckpt, const std::string& path) {

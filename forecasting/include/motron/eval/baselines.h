@@ -11,6 +11,7 @@ class ZeroVelocityForecaster : public PoseForecaster {
   std::string name() const override { return "zero_velocity"; }
   int history_frames() const override { return 1; }
   Forecast predict(const PoseSequence& history, int steps) const override;
+  void predict_into(const PoseSequence& history, int steps, Forecast* out) const override;
 };
 
 // Constant angular velocity per joint: dq = q_{H-1} (x) q_{H-2}*, then q_t = dq (x) q_{t-1}
@@ -20,6 +21,7 @@ class ConstantVelocityForecaster : public PoseForecaster {
   std::string name() const override { return "constant_velocity"; }
   int history_frames() const override { return 2; }
   Forecast predict(const PoseSequence& history, int steps) const override;
+  void predict_into(const PoseSequence& history, int steps, Forecast* out) const override;
 };
 
 }  // namespace motron

@@ -42,6 +42,11 @@ class ForecastDistribution {
   virtual std::vector<double> log_likelihood_per_step(const PoseSequence& truth) const = 0;
   // `count` sampled futures (spec 5.2), reproducible from the seed.
   virtual std::vector<PoseSequence> sample(int count, uint64_t seed) const = 0;
+  // The same into caller-owned storage (reused between calls, so a control loop does not
+  // allocate once warmed up), with the mixture mode each sample was drawn from (-1 if the
+  // distribution has no modes). The default calls sample().
+  virtual void sample_into(int count, uint64_t seed, std::vector<PoseSequence>* out,
+                           std::vector<int>* modes) const;
 };
 
 struct Forecast {
@@ -61,6 +66,10 @@ class PoseForecaster {
   virtual int history_frames() const = 0;
   // Predicts `steps` poses after the history's last frame. history.frames() == history_frames().
   virtual Forecast predict(const PoseSequence& history, int steps) const = 0;
+  // The same into `out`, reusing its storage: forecasters that override it (Motron, the
+  // baselines) do not allocate when `out` already holds a forecast of the same size. The
+  // default assigns predict().
+  virtual void predict_into(const PoseSequence& history, int steps, Forecast* out) const;
 };
 
 }  // namespace motron

@@ -3,7 +3,8 @@
 // raw distribution for `forecast`.
 //
 // Poses in, poses out: the history's dynamic joints (skeleton order = the network's node order)
-// are made sign-continuous over time (decision 12.2) and fed in float; outputs are full-skeleton
+// get their hemisphere anchored at the present frame (decision 12.2, model/window_signs.h) and
+// are fed in float; outputs are full-skeleton
 // poses with static joints at the identity and the root translation from the position branch
 // (or held at its last value without one).
 #pragma once
@@ -42,6 +43,13 @@ struct MotronMixture {
   int ml_mode() const;  // argmax pi
 };
 
+// How input signs are chosen: kPresentFrame is decision 12.2 as revised on 2026-12-16;
+// kFirstFrame is the first rule (the clip's stored signs, continuous from the first frame), kept
+// only to measure what the revision changed.
+enum class SignRule { kPresentFrame, kFirstFrame };
+
+class MotronDistribution;  // the ForecastDistribution of one Motron forecast (motron_forecaster.cc)
+
 class MotronPoseForecaster : public PoseForecaster {
  public:
   // The model is copied; `horizon` is the largest number of steps predict() will be asked for.
@@ -55,6 +63,11 @@ class MotronPoseForecaster : public PoseForecaster {
   // Point = W-Mean, modes = component means with pi, distribution = NLL and sampling (spec 5.2,
   // one k per sample shared by rotations and position, decision 13.9.6). Not thread-safe.
   Forecast predict(const PoseSequence& history, int steps) const override;
+  // Allocation-free once `out` and the internal scratch have been sized by a first call; the
+  // distribution object is reused unless the caller still holds the previous one elsewhere.
+  void predict_into(const PoseSequence& history, int steps, Forecast* out) const override;
+
+  void set_sign_rule(SignRule rule);
 
   // The mixture of one forecast (for `forecast`).
   MotronMixture mixture(const PoseSequence& history, int steps) const;
@@ -63,6 +76,8 @@ class MotronPoseForecaster : public PoseForecaster {
 
  private:
   struct Impl;
+  void fill_forecast(const std::shared_ptr<MotronDistribution>& d, int steps,
+                     Forecast* out) const;
   Skeleton skeleton_;
   int history_, horizon_;
   std::unique_ptr<Impl> impl_;

@@ -43,6 +43,7 @@ motron_add_test(test_training_batch
 motron_add_test(test_training_run
   SOURCES training/test_train_run.cc ${CMAKE_SOURCE_DIR}/cli/aligned_new.cc
   LIBS motron_cli_train)
+add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
 
 motron_add_test(test_training_data
   SOURCES training/test_training_data.cc
@@ -68,7 +69,7 @@ motron_add_test(test_metrics
 target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Runs build-*/motron-sim evaluate and forecast.
-motron_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cc LIBS motron_forecasting)
+motron_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cc LIBS motron_sim)
 add_dependencies(test_cli_evaluate motron-sim)
 
 # Off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one llvmpipe
@@ -123,9 +124,19 @@ target_compile_definitions(test_sim_import_all PRIVATE
 gtest_discover_tests(test_sim_import_all DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 900 LABELS no_sanitize)
 
-# Runs build-*/motron-sim itself.
-motron_add_test(test_cli_replay SOURCES cli/test_cli_replay.cc)
+# Runs build-*/motron-sim itself (and decodes a frame of the demo video with ffmpeg).
+motron_add_test(test_cli_replay SOURCES cli/test_cli_replay.cc LIBS motron_render)
+target_include_directories(test_cli_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(test_cli_replay motron-sim)
 
 motron_add_test(test_cli_import SOURCES cli/test_cli_import.cc LIBS motron_forecasting)
 add_dependencies(test_cli_import motron-sim)
+
+# Decision 12.2 on training/validation batches (synthetic and a real H3.6M clip).
+motron_add_test(test_window_signs SOURCES forecasting/test_window_signs.cc LIBS motron_sim)
+target_include_directories(test_window_signs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The control-loop forecaster; its own binary because it replaces operator new to count
+# allocations.
+motron_add_test(test_streaming_forecaster SOURCES metrics/test_streaming_forecaster.cc
+  LIBS motron_forecasting)

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,16 +18,53 @@ inline std::string source_path(const std::string& rel) {
   return std::string(MOTRON_SOURCE_DIR) + "/" + rel;
 }
 
-// Path inside ../shared/data, or "" when the shared data is not present (tests then skip, so
-// that the suite also runs on a machine without the research data).
+// The one place that decides what a missing prerequisite (the shared data, ffmpeg, the built
+// motron-sim) means. On a user's machine the test skips; under CI (CI set to anything but "",
+// "0" or "false", as CI services do) or with MOTRON_REQUIRE_DATA=1 (exported by .ci/run) it
+// fails, so that a mistyped data path or a missing install step cannot pass as green.
+inline bool env_flag_set(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v) return false;
+  const std::string s = v;
+  return !(s.empty() || s == "0" || s == "false" || s == "FALSE" || s == "False" || s == "no");
+}
+inline bool prerequisites_required() {
+  return env_flag_set("MOTRON_REQUIRE_DATA") || env_flag_set("CI");
+}
+
+// Use in a TEST body (it returns from it): skips, or fails under CI, with the reason.
+#define MOTRON_SKIP_OR_FAIL(reason)                                                        \
+  do {                                                                                     \
+    if (::motron::test::prerequisites_required())                                          \
+      GTEST_FAIL() << "missing prerequisite (required under CI / MOTRON_REQUIRE_DATA=1): " \
+                   << reason;                                                              \
+    else                                                                                   \
+      GTEST_SKIP() << "missing prerequisite: " << reason;                                  \
+  } while (0)
+
+// Skip-or-fail unless `present` holds.
+#define MOTRON_REQUIRE(present, what)          \
+  do {                                         \
+    if (!(present)) MOTRON_SKIP_OR_FAIL(what); \
+  } while (0)
+
+// Path inside ../shared/data, or "" when it is not present.
 inline std::string shared_data(const std::string& rel) {
   const std::string p = std::string(MOTRON_SHARED_DATA) + "/" + rel;
   return std::filesystem::exists(p) ? p : std::string();
 }
 
-#define MOTRON_REQUIRE_SHARED(var, rel)                                   \
-  const std::string var = ::motron::test::shared_data(rel);               \
-  if (var.empty()) GTEST_SKIP() << "shared data not present: " << (rel)
+#define MOTRON_REQUIRE_SHARED(var, rel)                     \
+  const std::string var = ::motron::test::shared_data(rel); \
+  MOTRON_REQUIRE(!var.empty(), "shared data " << MOTRON_SHARED_DATA << "/" << (rel))
+
+// The built motron-sim (test targets that run it depend on it in tests/CMakeLists.txt).
+inline std::string cli_path() {
+  return std::string(MOTRON_BINARY_DIR) + "/motron-sim";
+}
+
+#define MOTRON_REQUIRE_CLI() \
+  MOTRON_REQUIRE(std::filesystem::exists(::motron::test::cli_path()), ::motron::test::cli_path())
 
 // A fresh empty directory under the build tree for one test's files.
 inline std::string scratch_dir(const std::string& name) {
@@ -43,7 +81,7 @@ struct CliRun {
 };
 
 inline CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(MOTRON_BINARY_DIR) + "/motron-sim " + args + " 2>&1";
+  const std::string cmd = cli_path() + " " + args + " 2>&1";
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

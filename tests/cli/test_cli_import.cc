@@ -15,6 +15,7 @@ namespace {
 const std::string kWalk = "assets/mocap/dataset-2_walk_normal_001.bvh.gz";
 
 TEST(CliImport, InfoDescribesAClip) {
+  MOTRON_REQUIRE_CLI();
   const CliRun r = run_cli("info " + source_path(kWalk));
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("skeleton: bandai"), std::string::npos) << r.out;
@@ -27,6 +28,7 @@ TEST(CliImport, InfoDescribesAClip) {
 }
 
 TEST(CliImport, ConvertWritesAnMclip) {
+  MOTRON_REQUIRE_CLI();
   const std::string out = scratch_dir("cli_convert") + "/walk25.mclip";
   const CliRun r = run_cli("convert " + source_path(kWalk) + " " + out + " --fps 25 --mirror");
   ASSERT_EQ(r.status, 0) << r.out;
@@ -41,13 +43,13 @@ TEST(CliImport, ConvertWritesAnMclip) {
 }
 
 TEST(CliImport, MalformedFileExitsWithCode2NamingTheFile) {
+  MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_malformed");
   const std::string bad = dir + "/bad_columns.txt";
   std::ofstream(bad) << "0,1,2\n";
   for (const std::string verb : {"info " + bad, "convert " + bad + " " + dir + "/x.mclip"}) {
     const CliRun r = run_cli(verb);
     EXPECT_EQ(r.status, 2) << r.out;
-    EXPECT_LT(r.status, 128);
     EXPECT_NE(r.out.find(bad + ":1:"), std::string::npos) << r.out;
   }
   const CliRun missing = run_cli("info " + dir + "/missing.bvh");

@@ -105,7 +105,7 @@ TEST(RenderIo, OpacityMapping) {
 }
 
 TEST(RenderIo, VideoWriterMakesMp4) {
-  if (find_ffmpeg().empty()) GTEST_SKIP() << "ffmpeg not installed";
+  MOTRON_REQUIRE(!find_ffmpeg().empty(), "ffmpeg (on PATH or $MOTRON_FFMPEG)");
   const std::string dir = test::scratch_dir("render_video");
   const std::string path = dir + "/v.mp4";
   {

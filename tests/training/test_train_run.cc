@@ -131,25 +131,33 @@ TEST(TrainRun, ResumeWithAnotherModelIsRefused) {
 }
 
 TEST(TrainRun, SigtermFinishesTheIterationAndWritesACheckpoint) {
-  const std::string exe = std::string(MOTRON_BINARY_DIR) + "/motron-sim";
-  if (!std::filesystem::exists(exe)) GTEST_SKIP() << "motron-sim not built";
+  MOTRON_REQUIRE_CLI();
+  const std::string exe = test::cli_path();
   const std::string dir = test::scratch_dir("train_sigterm");
-  // 10^6 iterations would take hours: only the signal can end this run early.
-  const std::string cmd = "sh -c '" + exe + " train " + kTiny + " --iterations 1000000 --out " +
-                          dir + " > " + dir + "/log.txt 2>&1 & pid=$!; sleep 1; kill -TERM $pid;" +
-                          " wait $pid'";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // 10^6 iterations would take hours: only the signal can end this run early. SIGTERM is sent
+  // once the log shows a finished iteration (tiny.yaml logs every 5th), so the handler is
+  // installed whatever the start-up time (sanitizers); the wait is bounded (10 min), and ends
+  // early if the program died.
+  const std::string log = dir + "/log.txt";
+  const std::string cmd =
+      "sh -c '" + exe + " train " + kTiny + " --iterations 1000000 --out " + dir + " > " + log +
+      " 2>&1 & pid=$!; n=0;" + " while ! grep -q \"^iter \" " + log + "; do" +
+      "   kill -0 $pid 2>/dev/null || break;" +
+      "   n=$((n+1)); [ $n -gt 6000 ] && break; sleep 0.1;" + " done; kill -TERM $pid; wait $pid'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::read_file(log);
+  const std::string out = test::read_file(log);
+  ASSERT_NE(out.find("\niter 5/1000000 "), std::string::npos) << out;
   const Checkpoint c = load_checkpoint(dir + "/ckpt_last.bin");
-  EXPECT_GE(c.training.iteration, 1);
+  EXPECT_GE(c.training.iteration, 5);
   EXPECT_LT(c.training.iteration, 1000000);
   char name[32];
   std::snprintf(name, sizeof name, "/ckpt_%06lld.bin",
                 static_cast<long long>(c.training.iteration));
   EXPECT_TRUE(std::filesystem::exists(dir + name)) << name;
-  std::ifstream in(dir + "/log.txt");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  EXPECT_NE(ss.str().find("interrupted at iteration"), std::string::npos) << ss.str();
+  // The program reports the iteration it stopped after, which is the checkpoint's.
+  EXPECT_NE(out.find("interrupted at iteration " + std::to_string(c.training.iteration) + ";"),
+            std::string::npos)
+      << out;
 }
 
 size_t config_parameter_count(const std::string& name) {
@@ -165,8 +173,8 @@ TEST(ModelInfo, ShippedConfigParameterCountsMatchTheSpec) {
 }
 
 TEST(ModelInfo, ProgramPrintsTheH36mCount) {
-  const std::string exe = std::string(MOTRON_BINARY_DIR) + "/motron-sim";
-  if (!std::filesystem::exists(exe)) GTEST_SKIP() << "motron-sim not built";
+  MOTRON_REQUIRE_CLI();
+  const std::string exe = test::cli_path();
   const std::string out = test::scratch_dir("model_info") + "/out.txt";
   const std::string cmd =
       exe + " model-info " + test::source_path("configs/h36m.yaml") + " > " + out + " 2>&1";

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -476,6 +477,57 @@ TEST(MixtureLoss, LogitGradientIsResponsibilityMinusPrior) {
   for (double g : gl) EXPECT_EQ(g, 0.0);
 }
 
+// The rotation part of the loss as in naive_loss, but with the per-mode log densities kept as
+// logarithms and mixed by a log-sum-exp in long double. ll_q receives log p per (b, t, n).
+long double long_double_lse_loss(const Problem& pr, std::vector<long double>* ll_q) {
+  using LD = long double;
+  const int B = pr.B, T = pr.T, N = pr.N, Z = pr.Z;
+  ll_q->assign(size_t(B) * T * N, 0);
+  auto cov_from_raw = [](const double* raw) {
+    const double s[3] = {std::exp(raw[0]), std::exp(raw[1]), std::exp(raw[2])};
+    const double r12 = 0.99 * std::tanh(raw[3]), r13 = 0.99 * std::tanh(raw[4]);
+    const double r23 =
+        r12 * r13 + 0.99 * std::tanh(raw[5]) * std::sqrt((1 - r12 * r12) * (1 - r13 * r13));
+    Mat3d C;
+    C << 1, r12, r13, r12, 1, r23, r13, r23, 1;
+    const Mat3d D = Vec3d(s[0], s[1], s[2]).asDiagonal();
+    return Mat3d(D * C * D);
+  };
+  LD L = 0;
+  for (int b = 0; b < B; ++b) {
+    LD zmax = -1e300L, zs = 0;
+    for (int k = 0; k < Z; ++k) zmax = std::max<LD>(zmax, pr.logits[b * Z + k]);
+    for (int k = 0; k < Z; ++k) zs += std::exp(LD(pr.logits[b * Z + k]) - zmax);
+    for (int n = 0; n < N; ++n) {
+      std::vector<std::vector<LD>> terms(T);  // log pi_k + log N_k per step
+      for (int k = 0; k < Z; ++k) {
+        const LD log_pi = LD(pr.logits[b * Z + k]) - zmax - std::log(zs);
+        Mat3d Sg = 1e-4 * Mat3d::Identity();
+        for (int t = 0; t < T; ++t) {
+          const size_t i = ((size_t(b) * T + t) * N + n) * Z + k;
+          const Mat3d R = quat_to_matrix(Quatd(Eigen::Map<const Quatd>(&pr.dq[4 * i])));
+          Sg = cov_from_raw(&pr.w[6 * i]) + R * Sg * R.transpose();
+          const Quatd y = Eigen::Map<const Quatd>(&pr.target[4 * ((size_t(b) * T + t) * N + n)]);
+          const Quatd mu = Eigen::Map<const Quatd>(&pr.mu[4 * i]);
+          const Vec3d e = quat_log(quat_mul(y, quat_conj(mu)));
+          const LD quad = e.dot(Sg.inverse() * e);
+          const LD log_norm = 1.5L * std::log(2 * LD(M_PI)) + 0.5L * std::log(LD(Sg.determinant()));
+          terms[t].push_back(log_pi - 0.5L * quad - log_norm);
+        }
+      }
+      for (int t = 0; t < T; ++t) {
+        const LD m = *std::max_element(terms[t].begin(), terms[t].end());
+        LD sum = 0;
+        for (LD x : terms[t]) sum += std::exp(x - m);
+        const LD ll = m + std::log(sum);
+        (*ll_q)[(size_t(b) * T + t) * N + n] = ll;
+        L -= ll / (B * LD(N));
+      }
+    }
+  }
+  return L;
+}
+
 TEST(MixtureLoss, ExtremeLogDensitiesStayFinite) {
   // Far-off targets give log densities around -1e4: the naive sum underflows to log(0) = -inf,
   // the log-sum-exp does not.
@@ -483,9 +535,17 @@ TEST(MixtureLoss, ExtremeLogDensitiesStayFinite) {
   for (size_t i = 0; i < pr.w.size(); ++i)
     if (i % 6 < 3) pr.w[i] = std::log(0.01);
   std::vector<double> gl, gdq, gmu, gw, gm, gwp;
-  const double L = loss_of<double>(pr, &gl, &gdq, &gmu, &gw, &gm, &gwp);
+  std::vector<double> llq, llp;
+  const double L = loss_of<double>(pr, &gl, &gdq, &gmu, &gw, &gm, &gwp, &llq, &llp);
+  std::vector<long double> ref_ll;
+  const long double ref = long_double_lse_loss(pr, &ref_ll);
+  // The regime is the one meant: some cell's density is below double's exp range.
+  EXPECT_LT(*std::min_element(ref_ll.begin(), ref_ll.end()), -750.0L);
   EXPECT_TRUE(std::isfinite(L));
-  EXPECT_GT(L, 100.0);
+  EXPECT_NEAR(L, double(ref), 1e-9 * std::abs(double(ref)));
+  ASSERT_EQ(llq.size(), ref_ll.size());
+  for (size_t i = 0; i < llq.size(); ++i)
+    EXPECT_NEAR(llq[i], double(ref_ll[i]), 1e-9 * std::abs(double(ref_ll[i]))) << "cell " << i;
   for (double g : gw) EXPECT_TRUE(std::isfinite(g));
 }
 

@@ -1,13 +1,14 @@
 // Finite-difference gradient checks in double precision (spec 11): central differences,
 // h = 1e-6, relative error of whole gradient vectors < 1e-6. Primitives first (row
 // normalisation, TG-Linear, TG-GRU with the G_ta schedule, Exp/product feedback), then the full
-// loss of a tiny model w.r.t. every parameter, with a linear stand-in loss and with the real
-// mixture loss, with and without the position branch.
+// loss of a tiny model w.r.t. every parameter block (fourth-order differences there), with a
+// linear stand-in loss and with the real mixture loss, with and without the position branch.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <random>
 
 #include "motron/model/mixture_loss.h"
@@ -32,6 +33,26 @@ std::vector<double> numeric_grad(const Fn& f, std::vector<double> x) {
     const double fm = f(x);
     x[i] = x0;
     g[i] = (fp - fm) / (2 * kH);
+  }
+  return g;
+}
+
+// Fourth-order central differences (h = 1e-4): truncation O(h^4), rounding ~ eps |f| / h, about
+// 100 times less noise than numeric_grad. The full model needs it to check every parameter
+// block on its own: at h = 1e-6 a block with |g| ~ 1e-3 carries ~1e-8 of rounding noise.
+constexpr double kH4 = 1e-4;
+std::vector<double> numeric_grad_4th(const Fn& f, std::vector<double> x, double h = kH4) {
+  std::vector<double> g(x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double x0 = x[i];
+    double v[4];
+    const double steps[4] = {2 * h, h, -h, -2 * h};
+    for (int k = 0; k < 4; ++k) {
+      x[i] = x0 + steps[k];
+      v[k] = f(x);
+    }
+    x[i] = x0;
+    g[i] = (-v[0] + 8 * v[1] - 8 * v[2] + v[3]) / (12 * h);
   }
   return g;
 }
@@ -319,9 +340,9 @@ TEST_P(FullModelGrad, EveryParameter) {
     probe.params = x;
     return loss(probe, false);
   };
-  const std::vector<double> gn = numeric_grad(f, model.params);
+  const std::vector<double> gn = numeric_grad_4th(f, model.params);
   const double err = test::rel_error(ga, gn);
-  // Per block, for a useful failure message.
+  // Per block.
   std::string worst;
   double worst_err = 0;
   for (const ParamBlock& b : model.layout.blocks) {
@@ -333,6 +354,14 @@ TEST_P(FullModelGrad, EveryParameter) {
     if (std::getenv("MOTRON_GRAD_VERBOSE"))
       std::printf("  %-14s |g| %.3e  |diff| %.3e\n", b.name.c_str(), std::sqrt(na), std::sqrt(d));
     EXPECT_GT(na, 0) << b.name << " receives no gradient";
+    // Every block on its own (a wrong small block hides in the whole vector's error): relative
+    // error < kTol, or, for blocks whose gradient is tiny, |diff| within the differences'
+    // rounding noise, ~ sqrt(size) eps |L| / h (times 4 for the stencil and the loss's own
+    // rounding).
+    const double noise = 4 * std::sqrt(double(b.size)) * std::numeric_limits<double>::epsilon() *
+                         std::max(1.0, std::abs(L0)) / kH4;
+    EXPECT_LT(std::sqrt(d), std::max(kTol * std::sqrt(na), noise))
+        << b.name << ": |g| " << std::sqrt(na) << ", relative error " << e;
     if (e > worst_err) worst_err = e, worst = b.name;
   }
   std::printf("full-model gradient: rel. error %.3g (worst block %s: %.3g), %zu parameters\n", err,

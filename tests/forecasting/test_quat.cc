@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "motron/quat.h"
@@ -103,11 +105,23 @@ TEST(Quat, ExpConjugation) {
   }
 }
 
-TEST(Quat, DifferentialIncrement) {
+// Spec 1.2: dq = q_t (x) q_{t-1}^* is the left (parent-frame) increment. Its rotation angle is
+// the geodesic distance between the two orientations, computed here from the rotation matrices
+// (angle of R_b R_a^T), whichever sign the inputs are stored with.
+TEST(Quat, DifferentialIncrementAngleIsTheGeodesicDistance) {
   std::mt19937 rng(6);
-  const Quatd a = random_unit(rng), b = random_unit(rng);
-  const Quatd dq = quat_mul(b, quat_conj(a));
-  EXPECT_LT((quat_mul(dq, a) - b).norm(), 1e-14);
+  for (int i = 0; i < 50; ++i) {
+    const Quatd a = random_unit(rng);
+    const Quatd b = quat_mul(quat_exp(random_vec(rng, 0.8)), a);
+    const Mat3d Rrel = quat_to_matrix(b) * quat_to_matrix(a).transpose();
+    const double geodesic = std::acos(std::clamp((Rrel.trace() - 1) / 2, -1.0, 1.0));
+    for (const Quatd& as : {a, Quatd(-a)}) {
+      const Quatd dq = quat_mul(b, quat_conj(as));
+      EXPECT_NEAR(quat_log(dq).norm(), geodesic, 1e-9);
+      // Left increment: R(dq) = R(b) R(a)^T (not R(a)^T R(b), the right one).
+      EXPECT_LT((quat_to_matrix(dq) - Rrel).norm(), 1e-12);
+    }
+  }
 }
 
 TEST(Quat, WrapIsFlooredModulo) {

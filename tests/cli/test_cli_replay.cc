@@ -1,8 +1,8 @@
 // The humanoid, replay and demo verbs, run as the user would run them.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <sys/wait.h>
+#include <filesystem>
 
 #include <cstdio>
 #include <fstream>
@@ -10,6 +10,8 @@
 #include <string>
 
 #include "../test_util.h"
+#include "motron/sim/mjcf_humanoid.h"
+#include "render/cli_frames.h"
 
 namespace motron::test {
 namespace {
@@ -21,15 +23,19 @@ double field(const std::string& out, const std::string& key) {
   return std::stod(out.substr(at + key.size()));
 }
 
-TEST(CliHumanoid, RegeneratesTheCommittedH36mModel) {
+// The verb writes the generator's model of the named skeleton (whether the committed file is
+// up to date is HumanoidModels.CommittedH36mModelIsUpToDate's business).
+TEST(CliHumanoid, WritesTheGeneratedModel) {
+  MOTRON_REQUIRE_CLI();
   const std::string path = scratch_dir("cli_humanoid") + "/h36m.xml";
   const CliRun r = run_cli("humanoid h36m --out " + path);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("nq 95"), std::string::npos) << r.out;
-  EXPECT_EQ(read_file(path), read_file(source_path("humanoid_models/h36m.xml")));
+  EXPECT_EQ(read_file(path), sim::humanoid_mjcf(h36m_skeleton()));
 }
 
 TEST(CliReplay, ReplaysAShippedClipOnTheCommittedHumanoid) {
+  MOTRON_REQUIRE_CLI();
   const CliRun r =
       run_cli("replay " + source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz"));
   ASSERT_EQ(r.status, 0) << r.out;
@@ -39,10 +45,16 @@ TEST(CliReplay, ReplaysAShippedClipOnTheCommittedHumanoid) {
   EXPECT_NEAR(field(r.out, "duration:"), 9.1, 1e-9) << r.out;
   EXPECT_NEAR(field(r.out, "total mass:"), 61.38, 0.01) << r.out;
   EXPECT_LT(field(r.out, "max FK-vs-MuJoCo deviation:"), 1e-5) << r.out;
-  EXPECT_GT(field(r.out, "real-time factor:"), 0.0) << r.out;
+  // The real-time factor is the frame period over the replay time per frame (both printed,
+  // rounded to 0 and 2 decimals).
+  const double us_per_frame = field(r.out, "replay time:");
+  ASSERT_GT(us_per_frame, 0.0) << r.out;
+  const double rtf = field(r.out, "real-time factor:");
+  EXPECT_NEAR(rtf, 1e6 / 30 / us_per_frame, 0.5 + 0.01 * rtf) << r.out;
 }
 
 TEST(CliReplay, ExplicitHumanoidOfAnotherSkeletonIsAnError) {
+  MOTRON_REQUIRE_CLI();
   const CliRun r =
       run_cli("replay " + source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz") +
               " --humanoid " + source_path("humanoid_models/h36m.xml"));
@@ -52,6 +64,8 @@ TEST(CliReplay, ExplicitHumanoidOfAnotherSkeletonIsAnError) {
 }
 
 TEST(CliDemo, ReplaysEveryShippedClipAndRendersTheForecast) {
+  MOTRON_REQUIRE_CLI();
+  MOTRON_REQUIRE(!render::find_ffmpeg().empty(), "ffmpeg (the demo writes an MP4)");
   const std::string out = scratch_dir("cli_demo");
   const CliRun r = run_cli("demo --out " + out);
   ASSERT_EQ(r.status, 0) << r.out;
@@ -62,8 +76,6 @@ TEST(CliDemo, ReplaysEveryShippedClipAndRendersTheForecast) {
   const std::string sheet = out + "/dataset-2_walk_normal_001/contact_sheet.png";
   ASSERT_TRUE(std::filesystem::exists(video)) << r.out;
   ASSERT_TRUE(std::filesystem::exists(sheet)) << r.out;
-  EXPECT_GT(std::filesystem::file_size(video), 10000u);
-  EXPECT_GT(std::filesystem::file_size(sheet), 10000u);
   EXPECT_EQ(r.out.find("skip dataset-2_walk"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("kinematic replay (3 clips)"), std::string::npos) << r.out;
   size_t clips = 0;
@@ -71,6 +83,28 @@ TEST(CliDemo, ReplaysEveryShippedClipAndRendersTheForecast) {
     ++clips;
   EXPECT_EQ(clips, 3u) << r.out;
   EXPECT_NE(r.out.find("humanoid_models/bandai_end_sites.xml"), std::string::npos) << r.out;
+
+  // Frame 100 of the video (4 s at 25 fps) against the same instant rendered without a
+  // forecast: the same scene and human (most pixels agree up to the codec's error), plus the
+  // model's ghosts (many pixels outside the overlay text change).
+  const render::Image frame = decode_video_frame(video, 100, out + "/frame100.png");
+  ASSERT_EQ(frame.width, 640);
+  ASSERT_EQ(frame.height, 480);
+  const CliRun plain =
+      run_cli("render --clip " + source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz") +
+              " --out " + out + "/plain --from-ms 4000 --to-ms 4000");
+  ASSERT_EQ(plain.status, 0) << plain.out;
+  const render::Image ref = render::read_png(out + "/plain/frame_00000.png");
+  // 2 horizons x 5 modes listed in the overlay.
+  const GhostedVsPlain c = compare_ghosted_with_plain(frame, ref, 10, 40, 60);
+  std::printf("demo frame 100 vs plain: %ld of %ld pixels agree, %ld changed\n", c.same, c.compared,
+              c.changed);
+  EXPECT_GT(c.same, 0.75 * c.compared);
+  EXPECT_GT(c.changed, 3000);
+  // The contact sheet holds 12 half-size frames (4 columns, 3 rows, 4-pixel gaps).
+  const render::Image s = render::read_png(sheet);
+  EXPECT_EQ(s.width, 4 * 320 + 5 * 4);
+  EXPECT_EQ(s.height, 3 * 240 + 4 * 4);
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 // `motron-sim render` end to end on a shipped demo clip: PNG frames, contact sheet and MP4.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
+#include "cli_frames.h"
 #include "motron/render/image.h"
 #include "motron/render/video_writer.h"
 #include "render_test_env.h"
@@ -16,36 +20,75 @@ namespace {
 namespace fs = std::filesystem;
 
 int run(const std::string& args) {
-  const std::string cmd =
-      std::string(MOTRON_BINARY_DIR) + "/motron-sim render " + args + " > /dev/null 2>&1";
+  const std::string cmd = test::cli_path() + " render " + args + " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::string frame_name(int i) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "/frame_%05d.png", i);
+  return name;
+}
+
 TEST(RenderCli, BaselineGhostsToPngVideoAndSheet) {
+  MOTRON_REQUIRE_CLI();
   const std::string dir = test::scratch_dir("render_cli");
   const std::string clip = test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz");
   const bool video = !find_ffmpeg().empty();
-  ASSERT_EQ(run("--clip " + clip + " --baseline --out " + dir + " --from-ms 500 --to-ms 900" +
-                " --horizons-ms 400 --width 320 --height 240" +
+  const std::string range = " --from-ms 500 --to-ms 900 --width 640 --height 480";
+  ASSERT_EQ(run("--clip " + clip + " --baseline --out " + dir + range + " --horizons-ms 400" +
                 (video ? " --video " + dir + "/walk.mp4" : std::string())),
             0);
+  // The same frames without a forecast.
+  ASSERT_EQ(run("--clip " + clip + " --out " + dir + "/plain" + range), 0);
   // 500..900 ms at 25 fps: 11 frames.
+  std::vector<Image> frames;
   for (int i = 0; i < 11; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "/frame_%05d.png", i);
-    const Image img = read_png(dir + name);
-    EXPECT_EQ(img.width, 320);
-    EXPECT_EQ(img.height, 240);
+    frames.push_back(read_png(dir + frame_name(i)));
+    EXPECT_EQ(frames.back().width, 640);
+    EXPECT_EQ(frames.back().height, 480);
   }
   EXPECT_FALSE(fs::exists(dir + "/frame_00011.png"));
+  // Each frame is the plain replay of the same instant plus the two baseline ghosts: outside
+  // the overlay text (2 mode lines) the images agree except where the ghosts are.
+  for (int i : {0, 5, 10}) {
+    const test::GhostedVsPlain c = test::compare_ghosted_with_plain(
+        frames[i], read_png(dir + "/plain" + frame_name(i)), 2, 0, 30);
+    std::printf("frame %d vs plain: %ld of %ld pixels equal, %ld changed\n", i, c.same, c.compared,
+                c.changed);
+    EXPECT_GT(c.same, 0.8 * c.compared) << "frame " << i;
+    EXPECT_GT(c.changed, 2000) << "frame " << i;
+  }
   const Image sheet = read_png(dir + "/contact_sheet.png");
-  EXPECT_EQ(sheet.width, 4 * 160 + 5 * 4);   // 4 columns of half-size frames
-  EXPECT_EQ(sheet.height, 3 * 120 + 4 * 4);  // 11 frames: 3 rows
-  if (video) EXPECT_GT(fs::file_size(dir + "/walk.mp4"), 1000u);
+  EXPECT_EQ(sheet.width, 4 * 320 + 5 * 4);   // 4 columns of half-size frames
+  EXPECT_EQ(sheet.height, 3 * 240 + 4 * 4);  // 11 frames: 3 rows
+  // Its first cell is frame 0 shrunk by 2 (box filter), after the 4-pixel border.
+  double cell_diff = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x)
+      for (int c = 0; c < 3; ++c) {
+        int sum = 0;
+        for (int dy = 0; dy < 2; ++dy)
+          for (int dx = 0; dx < 2; ++dx) sum += frames[0].pixel(2 * x + dx, 2 * y + dy)[c];
+        cell_diff += std::abs(sheet.pixel(4 + x, 4 + y)[c] - sum / 4.0);
+      }
+  EXPECT_LT(cell_diff / (320 * 240 * 3), 1.0);
+
+  MOTRON_REQUIRE(video, "ffmpeg (on PATH or $MOTRON_FFMPEG) for --video");
+  // The video's frame 5 is PNG frame 5 up to the H.264 error.
+  const Image decoded = test::decode_video_frame(dir + "/walk.mp4", 5, dir + "/decoded5.png");
+  ASSERT_EQ(decoded.width, 640);
+  ASSERT_EQ(decoded.height, 480);
+  const ImageDiff d = compare_images(decoded, frames[5], 40);
+  std::printf("video frame 5 vs PNG: mean difference %.2f, %.4f of pixels off by > 40\n",
+              d.mean_abs_diff, d.fraction_differing);
+  EXPECT_LT(d.mean_abs_diff, 3.0);
+  EXPECT_LT(d.fraction_differing, 0.03);  // edges (measured: 1.5 levels, 0.9 %)
 }
 
 TEST(RenderCli, BadArgumentsExitWithTwo) {
+  MOTRON_REQUIRE_CLI();
   const std::string dir = test::scratch_dir("render_cli_bad");
   const std::string clip = test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz");
   EXPECT_EQ(run("--clip " + dir + "/missing.bvh --out " + dir), 2);

@@ -80,7 +80,8 @@ void expect_matches_golden(const Image& img, const std::string& name) {
   const std::string kept = keep(img, name);
   if (std::getenv("MOTRON_UPDATE_GOLDEN")) {
     write_png(golden, img);
-    GTEST_SKIP() << "golden image rewritten: " << golden;
+    // Rewriting is no test: under CI this fails, so a stray variable cannot turn it green.
+    MOTRON_SKIP_OR_FAIL("golden image rewritten (MOTRON_UPDATE_GOLDEN): " << golden);
   }
   const Image ref = read_png(golden);
   const ImageDiff d = compare_images(img, ref, 24);
@@ -123,6 +124,56 @@ TEST(RenderScene, GoldenGhostsFastWithOverlay) {
   const Image img = r.render(s.data.get(), &f);
   EXPECT_GT(r.last_ghost_geoms(), 0);
   expect_matches_golden(img, "golden_ghosts_fast");
+
+  // The golden came from this code and its tolerance would let the p = 0.1 ghost vanish, so
+  // check every ghost on its own. The same frame with every probability 0 (no ghost geoms; the
+  // overlay still lists the modes) is the background.
+  ForecastFrame none = f;
+  for (ModeGhost& g : none.horizons[0].modes) g.probability = 0;
+  const Image background = r.render(s.data.get(), &none);
+  // Where the overlay text can differ (p=0.60 vs p=0.00): what changes when it is switched off.
+  ForecastRenderer bare(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast, false));
+  bare.render(s.data.get(), &none);  // the sanitizer build's first frame differs: discard it
+  std::vector<bool> text;
+  differing_pixels(background, bare.render(s.data.get(), &none), 0, &text);
+  // Ghost k's own mask: the pixels it changes when it is drawn alone (the others at p = 0), in
+  // its own colour at the full opacity of the likeliest mode (0.8, relative mapping).
+  const size_t P = size_t(img.width) * img.height;
+  std::vector<std::vector<bool>> masks(3);
+  std::vector<Image> alone(3);
+  const Image bare_background = bare.render(s.data.get(), &none);
+  for (int k = 0; k < 3; ++k) {
+    ForecastFrame one = none;
+    one.horizons[0].modes[k].probability = f.horizons[0].modes[k].probability;
+    alone[k] = bare.render(s.data.get(), &one);
+    differing_pixels(alone[k], bare_background, 10, &masks[k]);
+  }
+  auto change = [](const Image& a, const Image& b, size_t i) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d += std::abs(int(a.rgb[3 * i + c]) - int(b.rgb[3 * i + c]));
+    return d;
+  };
+  for (int k = 0; k < 3; ++k) {
+    const double p = f.horizons[0].modes[k].probability;
+    // Pixels of this ghost alone: not another ghost's, not near the overlay text.
+    int own = 0, changed = 0;
+    double in_image = 0, in_alone = 0;
+    for (size_t i = 0; i < P; ++i) {
+      if (!masks[k][i] || text[i] || masks[(k + 1) % 3][i] || masks[(k + 2) % 3][i]) continue;
+      ++own;
+      const int d = change(img, background, i);
+      changed += d > 6;
+      in_image += d;
+      in_alone += change(alone[k], bare_background, i);
+    }
+    ASSERT_GT(own, 300) << "ghost " << k << " covers too few pixels of its own";
+    // Every ghost shows in the golden-test image, the p = 0.1 one too ...
+    EXPECT_GT(changed, 0.8 * own) << "ghost " << k << " (p = " << p << "): only " << changed
+                                  << " of its " << own << " pixels changed";
+    // ... with the weight of its probability: opacity 0.8 p / max p against 0.8 alone (the
+    // blend is linear in opacity; a ghost's overlapping capsules blend twice, hence 0.1).
+    EXPECT_NEAR(in_image / in_alone, p / 0.6, 0.1) << "ghost " << k << " (p = " << p << ")";
+  }
 }
 
 TEST(RenderScene, HumanIsDrawnInTheMiddle) {

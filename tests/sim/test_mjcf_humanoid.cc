@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -69,18 +70,35 @@ TEST(HumanoidMjcf, H36mModelCompilesWithPlausibleMassAndRenderSize) {
   EXPECT_NEAR(zmin, 0.0, 1e-9);
 }
 
-TEST(HumanoidMjcf, OutputIsDeterministicAndPrefixable) {
+// A prefix renames, nothing else: the same bodies, joints, masses and default pose.
+TEST(HumanoidMjcf, PrefixOnlyRenames) {
   const Skeleton s = h36m_skeleton();
-  EXPECT_EQ(humanoid_mjcf(s), humanoid_mjcf(s));
-  HumanoidOptions opt;
+  HumanoidOptions plain_opt;
+  plain_opt.scene = false;
+  HumanoidOptions opt = plain_opt;
   opt.prefix = "h1/";
-  opt.scene = false;
   const std::string xml = humanoid_mjcf(s, opt);
   EXPECT_EQ(xml.find("floor"), std::string::npos);
   ModelPtr m = load_model_string(xml, "prefixed humanoid");
+  ModelPtr plain = load_model_string(humanoid_mjcf(s, plain_opt), "unprefixed humanoid");
   EXPECT_GE(mj_name2id(m.get(), mjOBJ_BODY, "h1/Site_5"), 0);
   EXPECT_GE(mj_name2id(m.get(), mjOBJ_JOINT, "h1/Hips"), 0);
   EXPECT_LT(mj_name2id(m.get(), mjOBJ_BODY, "Hips"), 0);
+  ASSERT_EQ(m->nbody, plain->nbody);
+  EXPECT_EQ(m->njnt, plain->njnt);
+  EXPECT_EQ(m->nq, plain->nq);
+  EXPECT_EQ(m->ngeom, plain->ngeom);
+  EXPECT_EQ(mj_getTotalmass(m.get()), mj_getTotalmass(plain.get()));
+  DataPtr d(mj_makeData(m.get())), dp(mj_makeData(plain.get()));
+  mj_kinematics(m.get(), d.get());
+  mj_kinematics(plain.get(), dp.get());
+  for (int b = 1; b < m->nbody; ++b) {
+    const std::string name = mj_id2name(plain.get(), mjOBJ_BODY, b);
+    const int pb = mj_name2id(m.get(), mjOBJ_BODY, ("h1/" + name).c_str());
+    ASSERT_GE(pb, 0) << name;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(d->xpos[3 * pb + c], dp->xpos[3 * b + c], 1e-12) << name;
+  }
 }
 
 TEST(HumanoidMjcf, WritesAtomically) {
@@ -89,6 +107,10 @@ TEST(HumanoidMjcf, WritesAtomically) {
   write_humanoid_mjcf(h36m_skeleton(), path);
   EXPECT_EQ(read_file(path), humanoid_mjcf(h36m_skeleton()));
   EXPECT_THROW(write_humanoid_mjcf(h36m_skeleton(), dir + "/no/such/dir/h.xml"), Error);
+  // Atomic: only the final file is left (the temporary was renamed, none remains on failure).
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
 }
 
 TEST(HumanoidMjcf, RejectsInvalidSkeleton) {
@@ -97,7 +119,8 @@ TEST(HumanoidMjcf, RejectsInvalidSkeleton) {
   EXPECT_THROW(humanoid_mjcf(s), Error);
 }
 
-// The committed models are exactly what the generator produces today.
+// Freshness of the committed h36m.xml (the one test of it): exactly what the generator produces
+// today. (CliHumanoid checks only that the verb writes the generator's output.)
 TEST(HumanoidModels, CommittedH36mModelIsUpToDate) {
   const std::string path = test::source_path("humanoid_models/h36m.xml");
   EXPECT_TRUE(read_file(path) == humanoid_mjcf(h36m_skeleton()))

@@ -171,11 +171,16 @@ TEST(TrainingBatch, NodeDropoutOccludesATrailingStretchWithIdentity) {
       else
         break;
     }
-    // Earlier frames are untouched (a node-1 rotation about x of 0.02 f is never the identity,
-    // except at frame 0 of the sequence).
+    // k >= 1 (spec 12.4), and the frames before the stretch are untouched: node 1 still holds
+    // the sequence's rotation Exp(0.02 f e_x), f recovered from the position x = 0.1 f.
     lengths.insert(k);
     EXPECT_GE(k, 1);
-    EXPECT_LE(k, 4);
+    const int start = static_cast<int>(std::lround(b.p_hist[e * 4 * 3] / 0.1f));
+    for (int f = 0; f < 4 - k; ++f) {
+      const Quatd want = quat_exp<double>(Vec3d(0.02 * (start + f), 0, 0));
+      const float* q = &b.q_hist[((e * 4 + f) * 2 + 1) * 4];
+      for (int c = 0; c < 4; ++c) EXPECT_NEAR(q[c], want[c], 1e-6) << "element " << e << " f " << f;
+    }
   }
   EXPECT_GE(lengths.size(), 2u);  // k drawn per batch element
   // Targets are never occluded.

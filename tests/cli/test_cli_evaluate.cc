@@ -2,16 +2,21 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
 #include "../test_util.h"
 #include "motron/clip_io.h"
+#include "motron/eval/motron_forecaster.h"
 #include "motron/model/checkpoint.h"
 #include "motron/model/model_setup.h"
 #include "motron/model/network.h"
+#include "motron/sim/mocap_import.h"
 
 namespace motron::test {
 namespace {
@@ -21,6 +26,16 @@ double csv_value(const std::string& csv, const std::string& prefix) {
   const size_t at = csv.find("\n" + prefix);
   if (at == std::string::npos) return -1e9;
   return std::stod(csv.substr(at + 1 + prefix.size()));
+}
+
+// The windows column of that row, or -1.
+long csv_windows(const std::string& csv, const std::string& prefix) {
+  const size_t at = csv.find("\n" + prefix);
+  if (at == std::string::npos) return -1;
+  const size_t comma = csv.find(',', at + 1 + prefix.size());
+  const size_t eol = csv.find('\n', at + 1);
+  if (comma == std::string::npos || comma > eol) return -1;
+  return std::stol(csv.substr(comma + 1, eol - comma - 1));
 }
 
 // An H3.6M-skeleton clip at 25 Hz in which only RightUpLeg turns, 0.1 rad per frame about z.
@@ -36,6 +51,7 @@ std::string write_spin_clip(const std::string& dir) {
 }
 
 TEST(CliEvaluate, BaselinesOnAWindowsCsv) {
+  MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_csv");
   write_spin_clip(dir);
   std::ofstream(dir + "/W.csv") << "clip,start_frame\nspin_1.mclip,0\nspin_1.mclip,30\n";
@@ -56,6 +72,7 @@ TEST(CliEvaluate, BaselinesOnAWindowsCsv) {
 }
 
 TEST(CliEvaluate, MalformedCsvNamesFileAndLine) {
+  MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_bad_csv");
   write_spin_clip(dir);
   std::ofstream(dir + "/W.csv") << "clip,start_frame\nspin_1.mclip,50\n";
@@ -67,6 +84,7 @@ TEST(CliEvaluate, MalformedCsvNamesFileAndLine) {
 }
 
 TEST(CliEvaluate, MotronCheckpointAndForecast) {
+  MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_motron");
   const std::string clip = write_spin_clip(dir);
   ModelConfig cfg;
@@ -87,14 +105,33 @@ TEST(CliEvaluate, MotronCheckpointAndForecast) {
                            " --protocol stride:10 --samples 4 --seed 3 --out " + dir + "/out");
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string csv = read_file(dir + "/out/metrics.csv");
-  for (const char* row : {"wmean,spin,40,mae_l2,", "mlmode,spin,200,mpjpe_mm,",
-                          "bo3,spin,80,mae_l2,", "bo5,average,200,mae_l2,", "motron,spin,40,nll,",
-                          "motron,spin,200,kde_nll,", "motron,spin,120,apd,", "motron,spin,40,ade,",
-                          "motron,spin,200,fde,", "zero_velocity,spin,40,mae_l2,"})
+  // 60 frames, windows of 6 + 5 whose history starts at 0, 10, ..., 40: five windows in every
+  // row, for every method and metric.
+  for (const char* row :
+       {"wmean,spin,40,mae_l2,", "wmean,average,40,mae_l2,", "mlmode,spin,200,mpjpe_mm,",
+        "bo3,spin,80,mae_l2,", "bo5,average,200,mae_l2,", "motron,spin,40,nll,",
+        "motron,spin,200,kde_nll,", "motron,spin,120,apd,", "motron,spin,40,ade,",
+        "motron,spin,200,fde,", "zero_velocity,spin,40,mae_l2,"}) {
     EXPECT_GT(csv_value(csv, row), -1e8) << row;
-  // 60 frames, windows of 6 + 5 at starts 0, 10, ..., 40: five windows.
-  EXPECT_NE(csv.find("wmean,average,40,mae_l2,"), std::string::npos);
-  EXPECT_NE(csv.find(",5\n"), std::string::npos);
+    EXPECT_EQ(csv_windows(csv, row), 5) << row;
+  }
+  // The NLL per step is the library's: minus the forecast distribution's log-likelihood of
+  // the true future, averaged over the five windows (the CSV keeps 9 significant digits).
+  const Clip back = load_clip(clip);
+  const MotronPoseForecaster motron(model, back.skeleton, cfg.history, cfg.horizon);
+  std::vector<double> nll(cfg.horizon, 0.0);
+  for (int start = 0; start <= 40; start += 10) {
+    const Forecast fc = motron.predict(slice_clip(back, start, cfg.history), cfg.horizon);
+    ASSERT_TRUE(fc.distribution);
+    const std::vector<double> ll = fc.distribution->log_likelihood_per_step(
+        slice_clip(back, start + cfg.history, cfg.horizon));
+    ASSERT_EQ(ll.size(), size_t(cfg.horizon));
+    for (int t = 0; t < cfg.horizon; ++t) nll[t] -= ll[t] / 5;
+  }
+  for (int t = 0; t < cfg.horizon; ++t) {
+    const std::string row = "motron,spin," + std::to_string(40 * (t + 1)) + ",nll,";
+    EXPECT_NEAR(csv_value(csv, row), nll[t], 1e-7 * std::abs(nll[t]) + 1e-7) << row;
+  }
 
   const CliRun f = run_cli("forecast --checkpoint " + ckpt + " --clip " + clip +
                            " --frame 10 --out " + dir + "/f.json");
@@ -109,17 +146,86 @@ TEST(CliEvaluate, MotronCheckpointAndForecast) {
   EXPECT_NE(bad.out.find("--frame 2"), std::string::npos) << bad.out;
 }
 
+// numpy's legacy RandomState(seed).randint(low, high) (spec 8 and 12.6), written out here
+// independently of motron/eval/windows.h.
+struct LegacyRandint {
+  std::mt19937 mt;
+  explicit LegacyRandint(uint32_t seed) : mt(seed) {}
+  int operator()(int low, int high) {
+    const uint32_t range = uint32_t(high - low - 1);
+    uint32_t mask = range;
+    for (int sh = 1; sh < 32; sh <<= 1) mask |= mask >> sh;
+    for (;;) {
+      const uint32_t v = uint32_t(mt()) & mask;
+      if (v <= range) return low + int(v);
+    }
+  }
+};
+
+// MAE-L2 (spec 8) of zero velocity at steps 1..T, summed over windows, from the definition:
+// the prediction is the present frame's pose with static joints at the identity, ZYX Euler
+// angles, differences wrapped to [-pi, pi), L2 over all 3 x 31 numbers of joints 1..31.
+void add_zero_velocity_mae(const Clip& c, int present, int T, std::vector<double>* sum) {
+  auto euler = [](const Quatd& q) {
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    return Vec3d(std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
+                 std::asin(std::clamp(2 * (w * y - x * z), -1.0, 1.0)),
+                 std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)));
+  };
+  auto wrap = [](double a) { return a - 2 * M_PI * std::floor((a + M_PI) / (2 * M_PI)); };
+  for (int t = 1; t <= T; ++t) {
+    double sq = 0;
+    for (int j = 1; j < c.num_joints(); ++j) {
+      const Quatd pred = c.skeleton.is_static[j] ? Quatd(1, 0, 0, 0) : c.rotation(present, j);
+      const Vec3d d = euler(pred) - euler(c.rotation(present + t, j));
+      for (int k = 0; k < 3; ++k) sq += wrap(d[k]) * wrap(d[k]);
+    }
+    (*sum)[t - 1] += std::sqrt(sq);
+  }
+}
+
 TEST(CliEvaluate, H36mEightWindowsOnS6) {
+  MOTRON_REQUIRE_CLI();
   MOTRON_REQUIRE_SHARED(s6, "h36m/S6");
   const std::string dir = scratch_dir("cli_evaluate_s6");
   const CliRun r =
       run_cli("evaluate --baselines-only --data " + s6 + " --protocol h36m-8 --out " + dir);
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string csv = read_file(dir + "/metrics.csv");
-  // 15 actions x 8 windows; values measured with this code (S6 stands in for S5, absent here).
-  EXPECT_NE(csv.find("zero_velocity,average,80,mae_l2,0.345424139,120\n"), std::string::npos);
-  EXPECT_NEAR(csv_value(csv, "zero_velocity,walking,400,mae_l2,"), 1.37921704, 1e-6);
-  EXPECT_NEAR(csv_value(csv, "constant_velocity,average,1000,mpjpe_mm,"), 253.491298, 1e-4);
+  // 15 actions x 8 windows (S6 stands in for S5, absent here).
+  EXPECT_EQ(csv_windows(csv, "zero_velocity,average,80,mae_l2,"), 120) << csv;
+  EXPECT_EQ(csv_windows(csv, "zero_velocity,walking,400,mae_l2,"), 8) << csv;
+
+  // Walking recomputed here: its 8 windows drawn as numpy does, on the 25 Hz "_d0" sequences
+  // (every other 50 Hz frame from the first), and zero velocity's MAE-L2 from the definition.
+  MOTRON_REQUIRE_SHARED(walk1, "h36m/S6/walking_1.txt.gz");
+  MOTRON_REQUIRE_SHARED(walk2, "h36m/S6/walking_2.txt.gz");
+  std::vector<Clip> d0;
+  for (const std::string& path : {walk1, walk2}) {
+    const Clip c50 = sim::import_clip(path);
+    ASSERT_EQ(c50.fps, 50.0);
+    Clip c = c50;
+    c.fps = 25;
+    c.resize((c50.num_frames() + 1) / 2);
+    for (int f = 0; f < c.num_frames(); ++f) {
+      c.root_translation[f] = c50.root_translation[2 * f];
+      for (int j = 0; j < c.num_joints(); ++j) c.rotation(f, j) = c50.rotation(2 * f, j);
+    }
+    d0.push_back(c);
+  }
+  const int T = 25;
+  std::vector<double> mae(T, 0.0);
+  LegacyRandint randint(1234567890);
+  for (int i = 0; i < 4; ++i) {
+    for (const Clip& c : d0) {
+      const int rr = randint(16, c.num_frames() - 150);
+      add_zero_velocity_mae(c, rr + 49, T, &mae);  // the last observed frame is r + 49
+    }
+  }
+  for (int step : {2, 10, 25}) {
+    const std::string row = "zero_velocity,walking," + std::to_string(40 * step) + ",mae_l2,";
+    EXPECT_NEAR(csv_value(csv, row), mae[step - 1] / 8, 1e-7 * mae[step - 1] / 8) << row;
+  }
 }
 
 }  // namespace

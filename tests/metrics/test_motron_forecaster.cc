@@ -2,6 +2,7 @@
 // evaluator, and a checkpoint round trip. Small random networks on the H3.6M skeleton.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -173,6 +174,65 @@ TEST(MotronForecaster, BestOfNInTheEvaluator) {
   }
   for (const char* metric : {"nll", "kde_nll", "apd", "ade", "fde"})
     EXPECT_TRUE(std::isfinite(time_avg("motron", metric))) << metric;
+
+  // One window through the evaluator against a direct prediction scored here: MAE-L2 (spec 8,
+  // ZYX Euler, wrapped, L2 over joints 1..31, static joints of the prediction at the identity)
+  // of the W-Mean, the ML mode and the best of the 3 / 5 likeliest modes (spec 5.5: the mode
+  // with the lowest time-averaged error, reported per step), and the NLL.
+  const int present = 20;
+  MetricTable one;
+  evaluate_windows({&clip}, {{0, present, "wave"}}, {&motron}, opt, &one);
+  const Forecast f =
+      motron.predict(slice_clip(clip, present - cfg.history + 1, cfg.history), cfg.horizon);
+  const PoseSequence truth = slice_clip(clip, present + 1, cfg.horizon);
+  auto mae = [&](const PoseSequence& pred) {
+    auto euler = [](const Quatd& q) {
+      const double w = q[0], x = q[1], y = q[2], z = q[3];
+      return Vec3d(std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
+                   std::asin(std::clamp(2 * (w * y - x * z), -1.0, 1.0)),
+                   std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)));
+    };
+    auto wrap = [](double a) { return a - 2 * M_PI * std::floor((a + M_PI) / (2 * M_PI)); };
+    std::vector<double> e(cfg.horizon);
+    for (int t = 0; t < cfg.horizon; ++t) {
+      double sq = 0;
+      for (int j = 1; j < clip.num_joints(); ++j) {
+        const Quatd q = clip.skeleton.is_static[j] ? Quatd(1, 0, 0, 0) : pred.pose(t)[j];
+        const Vec3d d = euler(q) - euler(truth.pose(t)[j]);
+        for (int k = 0; k < 3; ++k) sq += wrap(d[k]) * wrap(d[k]);
+      }
+      e[t] = std::sqrt(sq);
+    }
+    return e;
+  };
+  std::vector<int> by_pi(f.modes.size());
+  std::iota(by_pi.begin(), by_pi.end(), 0);
+  std::stable_sort(by_pi.begin(), by_pi.end(),
+                   [&](int a, int b) { return f.mode_weights[a] > f.mode_weights[b]; });
+  auto best_of = [&](int n) {
+    std::vector<double> best;
+    double best_mean = 1e300;
+    for (int i = 0; i < n; ++i) {
+      const std::vector<double> e = mae(f.modes[by_pi[i]]);
+      const double m = std::accumulate(e.begin(), e.end(), 0.0) / e.size();
+      if (m < best_mean) best_mean = m, best = e;
+    }
+    return best;
+  };
+  const std::vector<double> ll = f.distribution->log_likelihood_per_step(truth);
+  const std::vector<std::pair<std::string, std::vector<double>>> expect = {
+      {"wmean", mae(f.point)},
+      {"mlmode", mae(f.modes[by_pi[0]])},
+      {"bo3", best_of(3)},
+      {"bo5", best_of(5)}};
+  for (const auto& [method, e] : expect)
+    for (int t = 1; t <= cfg.horizon; ++t)
+      EXPECT_NEAR(one.value(method, "wave", "mae_l2", t, A), e[t - 1], 1e-9)
+          << method << " step " << t;
+  for (int t = 1; t <= cfg.horizon; ++t)
+    EXPECT_NEAR(one.value("motron", "wave", "nll", t, A), -ll[t - 1], 1e-9) << "step " << t;
+  // W-Mean and ML mode differ (five random modes): the comparisons above are not one number.
+  EXPECT_NE(mae(f.point), mae(f.modes[by_pi[0]]));
 }
 
 TEST(MotronForecaster, CheckpointRoundTrip) {

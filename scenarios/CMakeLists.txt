@@ -1,0 +1,25 @@
+# Scenario runs: a replayed human, a robot and its task in one MuJoCo scene, occlusion and
+# sensor models, the forecaster in the loop, a forecast-aware safety layer, per-run outputs.
+# Ties sim/, forecasting/ and render/ together; yaml-cpp for scenario files.
+add_library(motron_scenarios
+  src/observation.cc
+  src/occlusion_dropout.cc
+  src/occlusion_dropped_frames.cc
+  src/occlusion_limbs.cc
+  src/occlusion_line_of_sight.cc
+  src/occlusion_rotation_noise.cc
+  src/yaml_fields.cc
+  src/scenario_yaml.cc
+  src/scene.cc
+  src/geometry.cc
+  src/safety.cc
+  src/task_control.cc
+  src/forecaster_setup.cc
+  src/run_metrics.cc
+  src/runner.cc
+  src/run_render.cc
+)
+target_include_directories(motron_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(motron_scenarios PUBLIC motron_sim motron_render motron_forecasting
+  mujoco::mujoco yaml-cpp PRIVATE tinyxml2::tinyxml2)
+target_compile_definitions(motron_scenarios PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -41,6 +41,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(forecasting)
 add_subdirectory(sim)
 add_subdirectory(render)
+add_subdirectory(scenarios)
 add_subdirectory(cli)
 
 if(MOTRON_BUILD_TESTS)

@@ -25,12 +25,15 @@ add_executable(motron-sim
   verb_model_info.cc
   verb_info.cc
   verb_convert.cc
+  verb_run.cc
   aligned_new.cc
 )
 target_link_libraries(motron-sim PRIVATE motron_sim motron_forecasting CLI11::CLI11)
 # Off-screen rendering for `motron-sim render` (OSMesa only; see render/CMakeLists.txt).
 target_link_libraries(motron-sim PRIVATE motron_render)
 target_link_libraries(motron-sim PRIVATE motron_cli_train)
+# Closed-loop scenarios (`motron-sim run`, `scenario-check`).
+target_link_libraries(motron-sim PRIVATE motron_scenarios)
 # ./build/motron-sim, where the README says it is.
 set_target_properties(motron-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Where humanoid_models/ and assets/ are found (overridable with $MOTRON_SOURCE_DIR).

@@ -19,5 +19,6 @@ void add_model_info_verb(CLI::App& app);  // verb_model_info.cc
 void add_info_verb(CLI::App& app);        // verb_info.cc
 void add_convert_verb(CLI::App& app);     // verb_convert.cc
 void add_export_model_verb(CLI::App& app);  // verb_export_model.cc
+void add_run_verb(CLI::App& app);  // verb_run.cc: run and scenario-check
 
 }  // namespace motron::cli

@@ -132,6 +132,8 @@ add_dependencies(test_cli_replay motron-sim)
 motron_add_test(test_cli_import SOURCES cli/test_cli_import.cc LIBS motron_forecasting)
 add_dependencies(test_cli_import motron-sim)
 
+add_subdirectory(scenarios)
+
 # Decision 12.2 on training/validation batches (synthetic and a real H3.6M clip).
 motron_add_test(test_window_signs SOURCES forecasting/test_window_signs.cc LIBS motron_sim)
 target_include_directories(test_window_signs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

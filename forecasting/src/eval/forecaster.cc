@@ -1,5 +1,7 @@
 #include "motron/eval/forecaster.h"
 
+#include <cmath>
+
 #include "motron/error.h"
 
 namespace motron {
@@ -15,6 +17,10 @@ void ForecastDistribution::sample_into(int count, uint64_t seed, std::vector<Pos
                                        std::vector<int>* modes) const {
   *out = sample(count, seed);
   if (modes) modes->assign(size_t(count), -1);
+}
+
+double ForecastDistribution::rotation_std(int, int) const {
+  return NAN;
 }
 
 void PoseForecaster::predict_into(const PoseSequence& history, int steps, Forecast* out) const {

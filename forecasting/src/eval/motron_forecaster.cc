@@ -92,6 +92,20 @@ class MotronDistribution : public ForecastDistribution {
 
   // Spec 5.2 / decision 13.9.6 through sample_mixture (one k per sample for rotations and
   // position); static joints stay at the identity.
+  // Mixture second moment of the rotation error: sum_k pi_k trace(Sigma_tnk) / 3 (spec 4.2's
+  // integrated covariance), as a standard deviation.
+  double rotation_std(int step, int joint) const override {
+    if (step < 0 || step >= T) return NAN;
+    for (int n = 0; n < N; ++n) {
+      if (mix.node_joint[size_t(n)] != joint) continue;
+      double v = 0;
+      for (int k = 0; k < Z; ++k)
+        v += mix.pi[size_t(k)] * mix.sigma[mix.at(step, n, k)].trace() / 3;
+      return std::sqrt(v);
+    }
+    return NAN;
+  }
+
   std::vector<PoseSequence> sample(int count, uint64_t seed) const override {
     std::vector<PoseSequence> out;
     sample_into(count, seed, &out, nullptr);
@@ -105,8 +119,7 @@ class MotronDistribution : public ForecastDistribution {
     q.resize(size_t(count) * T * N * 4);
     p.resize(position ? size_t(count) * T * 3 : 0);
     sample_k_.resize(size_t(count));
-    sample_mixture(view(), count, seed, q.data(), position ? p.data() : nullptr,
-                   sample_k_.data());
+    sample_mixture(view(), count, seed, q.data(), position ? p.data() : nullptr, sample_k_.data());
     if (modes) modes->assign(sample_k_.begin(), sample_k_.end());
     std::vector<PoseSequence>& out = *out_seq;
     if (int(out.size()) != count) out.resize(size_t(count));
@@ -268,7 +281,9 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
   }
 }
 
-void MotronPoseForecaster::set_sign_rule(SignRule rule) { impl_->sign_rule = rule; }
+void MotronPoseForecaster::set_sign_rule(SignRule rule) {
+  impl_->sign_rule = rule;
+}
 
 MotronMixture MotronPoseForecaster::mixture(const PoseSequence& history, int steps) const {
   MotronDistribution d;

@@ -47,6 +47,9 @@ class ForecastDistribution {
   // distribution has no modes). The default calls sample().
   virtual void sample_into(int count, uint64_t seed, std::vector<PoseSequence>* out,
                            std::vector<int>* modes) const;
+  // Predicted standard deviation of joint `joint`'s rotation at forecast step `step` (0-based):
+  // sqrt(trace(Sigma) / 3) of the mixture, in radians; NaN where the distribution has none.
+  virtual double rotation_std(int step, int joint) const;
 };
 
 struct Forecast {

@@ -76,8 +76,7 @@ class MotronPoseForecaster : public PoseForecaster {
 
  private:
   struct Impl;
-  void fill_forecast(const std::shared_ptr<MotronDistribution>& d, int steps,
-                     Forecast* out) const;
+  void fill_forecast(const std::shared_ptr<MotronDistribution>& d, int steps, Forecast* out) const;
   Skeleton skeleton_;
   int history_, horizon_;
   std::unique_ptr<Impl> impl_;

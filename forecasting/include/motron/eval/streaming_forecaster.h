@@ -57,6 +57,8 @@ class StreamingForecaster {
   const PoseSequence& history() const { return hist_; }
   const std::vector<uint8_t>& history_visibility() const { return hist_visible_; }
   int frames_seen() const { return frames_seen_; }
+  // Time of the latest model frame (the present of the next query); valid after observe().
+  double latest_time() const { return t0_ + double(next_index_ - 1) / fps_; }
   double model_fps() const { return fps_; }
   int history_frames() const { return H_; }
 

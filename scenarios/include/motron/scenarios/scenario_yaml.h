@@ -1,0 +1,21 @@
+// Reads a scenario file (docs/scenarios.md) into a Scenario. Relative paths are resolved
+// against the file's folder. Throws motron::Error "FILE:LINE: field ..." for unknown fields,
+// wrong types, values out of range and missing files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "motron/scenarios/scenario.h"
+#include "motron/scenarios/yaml_fields.h"
+
+namespace motron::scenarios {
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario parse_scenario(YAML::Node root, const std::string& path,
+                        const std::set<std::string>& overridden = {});
+
+// The folder of the project's committed robots (scenarios/robots).
+std::string robots_dir();
+
+}  // namespace motron::scenarios

@@ -270,8 +270,9 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
   std::vector<Vec3d> last_seen_world(static_cast<size_t>(J), Vec3d::Zero());
   std::vector<uint8_t> seen_once(static_cast<size_t>(J), 0);
   PoseSequence truth_seq;
-  std::ostringstream masks;
+  std::ostringstream masks, trace;
   masks << "step,time_ms,dropped,mask\n";
+  trace << "step,time_ms,speed_scale,stop,risk,allowed_speed,nominal_speed,distance_m,task_error_m\n";
 
   double min_dist = std::numeric_limits<double>::infinity(), min_dist_any = min_dist;
   long contact_steps = 0, contact_events = 0, stops = 0, queries = 0, padded_queries = 0;
@@ -298,6 +299,7 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
     }
     // Distances and contacts between the human and the robot from MuJoCo's contact list.
     bool contact_now = false;
+    double dist_now = kProximityMargin;
     for (int c = 0; c < d->ncon; ++c) {
       const mjContact& con = d->contact[c];
       const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
@@ -310,6 +312,7 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
       min_dist_any = std::min(min_dist_any, con.dist);
       if (zone) continue;
       min_dist = std::min(min_dist, con.dist);
+      dist_now = std::min(dist_now, con.dist);
       contact_now = contact_now || con.dist < 0;
     }
     contact_steps += contact_now;
@@ -485,7 +488,12 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
 
     // Task progress against the truth.
     const Vec3d true_target = st.hand >= 0 ? true_world[size_t(st.hand)] : Vec3d::Zero();
-    M.add("task_error_m", -1, "all", st.task->task_error(true_target, d));
+    const double task_err = st.task->task_error(true_target, d);
+    M.add("task_error_m", -1, "all", task_err);
+    trace << k << ',' << format_value(t * 1000) << ',' << format_value(dec.scale) << ','
+          << (dec.stop ? 1 : 0) << ',' << format_value(dec.risk) << ','
+          << format_value(dec.allowed_speed) << ',' << format_value(st.task->nominal_speed()) << ','
+          << format_value(dist_now) << ',' << format_value(task_err) << '\n';
     if (st.task->update_success(t, dt, true_target, d)) {
       out.success = true;
       out.task_time_s = t;
@@ -579,6 +587,7 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
     tcsv << "real_time_factor," << format_value(tm.total_s > 0 ? out.simulated_s / tm.total_s : 0)
          << ",,\n";
     write_file_atomically((fs::path(opt.out_dir) / "masks.csv").string(), masks.str());
+    write_file_atomically((fs::path(opt.out_dir) / "trace.csv").string(), trace.str());
     write_file_atomically((fs::path(opt.out_dir) / "timings.csv").string(), tcsv.str());
     write_file_atomically((fs::path(opt.out_dir) / "summary.json").string(), js.str());
     // Last: a folder with results.csv is a finished run.

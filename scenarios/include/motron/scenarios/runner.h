@@ -2,6 +2,8 @@
 //   results.csv   tidy rows run,metric,horizon_ms,joint_group,value (byte-identical per seed)
 //   summary.json  the same figures grouped, plus the scenario's identity
 //   masks.csv     the per-step visibility mask the forecaster saw (step,time_ms,dropped,mask)
+//   trace.csv     per step: speed scale, stop, risk, allowed speed, nominal speed, human–robot
+//                 distance and task error (reproducible like results.csv)
 //   timings.csv   wall-clock seconds per stage (not reproducible, kept apart)
 //   video.mp4, contact_sheet.png   with rendering on
 //

@@ -3,7 +3,7 @@
 add_executable(bench_loss bench_loss.cc)
 target_link_libraries(bench_loss PRIVATE benchmark::benchmark motron_forecasting)
 
-add_executable(bench_train bench_train.cc ${CMAKE_SOURCE_DIR}/cli/aligned_new.cc)
+add_executable(bench_train bench_train.cc)
 target_link_libraries(bench_train PRIVATE benchmark::benchmark motron_forecasting)
 
 add_executable(bench_replay bench_replay.cc)

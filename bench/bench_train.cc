@@ -2,7 +2,6 @@
 // 12 types, 96/96/96/128, Z = 5, H = 50) at batch 32 with the horizon fixed at T' = 25, on 1 and
 // 2 threads: one full iteration = forward, mixture loss, backward, fixed-order gradient sum,
 // clipping and the AdamW step. Random weights (seed 52345), synthetic smooth motion.
-// Linked with cli/aligned_new.cc (64-byte heap alignment), as motron-sim is.
 // Run under the build lock:  flock /tmp/motron-build.lock build-<you>/bench/bench_train
 // Figures go to docs/PERFORMANCE.md, section "Training".
 #include <benchmark/benchmark.h>

@@ -16,9 +16,10 @@ motron_add_test(test_forecasting_core
   SOURCES forecasting/test_quat.cc forecasting/test_skeleton.cc
   LIBS motron_forecasting)
 
-# Motron network: layer reductions, parameter counts, float/double, forecast API; gradient checks.
+# Motron network: layer reductions, parameter counts, float/double, forecast API, results
+# independent of buffer addresses; gradient checks.
 motron_add_test(test_network
-  SOURCES forecasting/test_network.cc
+  SOURCES forecasting/test_network.cc forecasting/test_network_alignment.cc
   LIBS motron_forecasting)
 motron_add_test(test_network_grad
   SOURCES forecasting/test_network_grad.cc
@@ -41,7 +42,7 @@ motron_add_test(test_training_batch
   LIBS motron_forecasting)
 
 motron_add_test(test_training_run
-  SOURCES training/test_train_run.cc ${CMAKE_SOURCE_DIR}/cli/aligned_new.cc
+  SOURCES training/test_train_run.cc
   LIBS motron_cli_train)
 add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
 

@@ -91,7 +91,8 @@ class Reader {
     std::memcpy(&v, &b, 8);
     return v;
   }
-  void f32s(std::vector<float>& out, uint64_t n) {
+  template <typename Vector>  // std::vector<float> or AlignedVector<float>
+  void f32s(Vector& out, uint64_t n) {
     if (n > (end_ - pos) / 4)
       corrupt("array of " + std::to_string(n) + " floats runs past the end");
     out.resize(n);

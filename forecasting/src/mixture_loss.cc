@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "motron/aligned_vector.h"
 #include "motron/error.h"
 #include "motron/model/gaussian3.h"
 #include "motron/quat.h"
@@ -50,8 +51,8 @@ struct MixtureLossScratch {
   std::vector<S> logpi, pi, gamma_sum;  // [Z]
   // exp and tanh of the current b's raw covariance outputs. Aligned storage, so that Eigen's
   // SIMD kernels split the work the same way on every call and the results do not depend on
-  // where the heap placed the buffer (bit-reproducible training).
-  std::vector<S, Eigen::aligned_allocator<S>> ex, th;
+  // where the heap placed the buffer (bit-reproducible training; motron/aligned_vector.h).
+  AlignedVector<S> ex, th;
 };
 
 template <typename S>

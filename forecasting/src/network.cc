@@ -36,7 +36,7 @@ void scatter_graph_grad(const Mat<S>& dGint, const TypeGroups& g, S* dG) {
 }
 
 template <typename S>
-const S* wt(const std::vector<S>& v) {
+const S* wt(const AlignedVector<S>& v) {
   return v.empty() ? nullptr : v.data();
 }
 
@@ -94,7 +94,7 @@ struct Workspace<S>::Impl {
   int Nn, J, Bmax, H, Tmax, Z;
   int E, Bt, Hd, O;
   int dslots, hslots;  // decoder per-step storage: T (training) or 1; hidden states T+1 or 2
-  using V = std::vector<S>;
+  using V = AlignedVector<S>;  // 64-byte aligned: see motron/aligned_vector.h
   // Encoder.
   V X_all, X0, Xm2, Xm1, Apre_all, A_all, pre0, h_enc_states, Cpre_enc, gates_enc, cn_enc, C_enc;
   V pre_fc, y_fc, h_enc, zpre;
@@ -105,6 +105,7 @@ struct Workspace<S>::Impl {
   V dh, dh2, dA, dC, dApre, dCpre, dxin, dxin2, dqcarry, dqb, ddqb, dv, dwv, da, dac, dg, dQ, dmraw,
       dwpraw, dqp, dC_enc, dCp_enc, dtmp_enc, dA_all, dApre_all, dh_enc, dy_fc, dh_enc_state, dpre,
       dE, dmix, dmixE;
+  V dparams;  // this backward's parameter gradient (layout.total), added to the caller's at the end
   std::vector<Mat<S>> dGsched;
   Mat<S> dG_enc0, dG_enc, dG_fc, dG_lat, dG_dec0, dG_q, dG_cov;
   Mat<S> gtmp[5];  // N x N scratch of the graph gradients
@@ -130,7 +131,7 @@ Workspace<S>::Workspace(const NetShape& s, int max_batch, int history, int max_h
   const size_t NB = size_t(w.Nn) * max_batch, NBZ = NB * s.Z, JBZ = size_t(w.J) * max_batch * s.Z;
   const size_t BZ = size_t(max_batch) * s.Z;
   const size_t D = NetShape::kState, E = s.E, Hd = s.Hd, O = s.O, Hh = history;
-  auto z = [](std::vector<S>& v, size_t n) { v.assign(n, S(0)); };
+  auto z = [](AlignedVector<S>& v, size_t n) { v.assign(n, S(0)); };
   z(w.X_all, D * NB * Hh), z(w.X0, D * NB), z(w.Xm2, D * NB), z(w.Xm1, D * NB);
   z(w.Apre_all, 3 * E * NB * Hh), z(w.A_all, 3 * E * NB * Hh), z(w.pre0, E * NB);
   z(w.h_enc_states, E * NB * (Hh + 1)), z(w.Cpre_enc, 3 * E * NB * Hh);
@@ -160,6 +161,7 @@ Workspace<S>::Workspace(const NetShape& s, int max_batch, int history, int max_h
     z(w.dy_fc, s.Bt * NB), z(w.dh_enc_state, E * NB);
     const size_t mx = std::max({3 * E * NB, 3 * Hd * NB, size_t(s.Bt) * NB, Hd * w.Nn * s.Z});
     z(w.dpre, mx), z(w.dE, Hd * w.Nn * s.Z), z(w.dmix, Hd * NB), z(w.dmixE, Hd * w.Nn * s.Z);
+    z(w.dparams, count_params(s));
     w.dGsched.assign(max_horizon, Mat<S>::Zero(w.Nn, w.Nn));
     for (Mat<S>* m : {&w.dG_enc0, &w.dG_enc, &w.dG_fc, &w.dG_lat, &w.dG_dec0, &w.dG_q, &w.dG_cov})
       m->setZero(w.Nn, w.Nn);
@@ -477,7 +479,10 @@ void backward(const Model<S>& model, const GraphCache<S>& gc, Workspace<S>& ws,
   const int ctx = D + Z + Bt;
   const size_t JBZ = size_t(J) * BZ;
   const S f = S(sh.velocity_factor);
-  S* Gr = grad;
+  // Accumulate in the workspace's aligned buffer: where the caller's `grad` lies must not change
+  // the rounding of the vectorised += below (added to `grad` at the end).
+  S* Gr = w.dparams.data();
+  std::fill(w.dparams.begin(), w.dparams.end(), S(0));
 
   for (Mat<S>* m : {&w.dG_enc0, &w.dG_enc, &w.dG_fc, &w.dG_lat, &w.dG_dec0, &w.dG_q, &w.dG_cov})
     m->setZero();
@@ -650,7 +655,7 @@ void backward(const Model<S>& model, const GraphCache<S>& gc, Workspace<S>& ws,
   S* dhs = w.dh_enc_state.data();
   S* dC = w.dC_enc.data();
   S* dCp = w.dCp_enc.data();
-  std::vector<S>& tmp = w.dtmp_enc;
+  AlignedVector<S>& tmp = w.dtmp_enc;
   for (int s = H - 1; s >= 0; --s) {
     const S* hprev = hs + size_t(s) * E * NB;
     const S* cpre = w.Cpre_enc.data() + size_t(s) * 3 * E * NB;
@@ -706,6 +711,7 @@ void backward(const Model<S>& model, const GraphCache<S>& gc, Workspace<S>& ws,
   rownorm_backward(gc.dec_pre[0], carry, dGint);
   scatter_graph_grad(dGint, grp, Gr + L.dec_gru.G);
   scatter_graph_grad(dGta, grp, Gr + L.dec_gru.Gta);
+  for (size_t i = 0; i < L.total; ++i) grad[i] += Gr[i];
 }
 
 template <typename S>

@@ -16,8 +16,9 @@ namespace motron {
 struct Trainer::ThreadWork {
   Workspace<float> ws;
   MixtureLossWorkspace<float> lws;
-  std::vector<float> d_logits, d_dq, d_mu, d_w, d_m, d_wp;
-  std::vector<float> grad;  // this thread's parameter gradient
+  // Aligned like the network's own buffers (motron/aligned_vector.h).
+  AlignedVector<float> d_logits, d_dq, d_mu, d_w, d_m, d_wp;
+  AlignedVector<float> grad;  // this thread's parameter gradient
   double loss = 0;
 
   ThreadWork(const NetShape& s, int max_b, int H, int T) : ws(s, max_b, H, T, /*training=*/true) {

@@ -92,7 +92,9 @@ std::vector<S> cast_vec(const std::vector<double>& v) {
   return std::vector<S>(v.begin(), v.end());
 }
 
-inline double rel_error(const std::vector<double>& a, const std::vector<double>& b) {
+// Any two vectors of double (std::vector or AlignedVector).
+template <typename A, typename B>
+double rel_error(const A& a, const B& b) {
   double d = 0, na = 0, nb = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     d += (a[i] - b[i]) * (a[i] - b[i]);

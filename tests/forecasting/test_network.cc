@@ -164,7 +164,7 @@ TEST(NetworkLayers, RowScalingOfGChangesNothing) {
     prepare_graphs(mm, T, gc);
     Workspace<double> ws(s, B, H, T, false);
     forward(mm, gc, NetInput<double>{B, H, T, q.data(), p.data()}, ws);
-    std::vector<double> out = ws.logits;
+    std::vector<double> out(ws.logits.begin(), ws.logits.end());
     for (auto* v : {&ws.dq, &ws.w, &ws.m, &ws.wp}) out.insert(out.end(), v->begin(), v->end());
     return out;
   };
@@ -314,7 +314,7 @@ TEST(Network, FloatMatchesDouble) {
   Workspace<float> wf(s, B, H, T, true);
   forward(md, gd, NetInput<double>{B, H, T, q.data(), p.data()}, wd);
   forward(mf, gf, NetInput<float>{B, H, T, qf.data(), pf.data()}, wf);
-  auto as_d = [](const std::vector<float>& v) { return std::vector<double>(v.begin(), v.end()); };
+  auto as_d = [](const auto& v) { return std::vector<double>(v.begin(), v.end()); };
   EXPECT_LT(test::rel_error(as_d(wf.mu), wd.mu), 1e-5);
   EXPECT_LT(test::rel_error(as_d(wf.w), wd.w), 1e-5);
   EXPECT_LT(test::rel_error(as_d(wf.logits), wd.logits), 1e-5);

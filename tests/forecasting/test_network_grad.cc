@@ -337,10 +337,11 @@ TEST_P(FullModelGrad, EveryParameter) {
 
   Model<double> probe = model;
   auto f = [&](const std::vector<double>& x) {
-    probe.params = x;
+    probe.params.assign(x.begin(), x.end());
     return loss(probe, false);
   };
-  const std::vector<double> gn = numeric_grad_4th(f, model.params);
+  const std::vector<double> gn =
+      numeric_grad_4th(f, std::vector<double>(model.params.begin(), model.params.end()));
   const double err = test::rel_error(ga, gn);
   // Per block.
   std::string worst;

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "motron/aligned_vector.h"
+
 namespace motron {
 
 struct AdamWOptions {
@@ -23,11 +25,13 @@ struct AdamWOptions {
   bool amsgrad = true;
 };
 
+// The moments are 64-byte aligned like the parameters and gradients they are updated with
+// (motron/aligned_vector.h), so the vectorised update splits the arrays the same way in every run.
 struct AdamWState {
-  int64_t step = 0;          // number of completed steps (t of the bias corrections)
-  std::vector<float> m;      // first moment
-  std::vector<float> v;      // second moment
-  std::vector<float> v_max;  // running elementwise maximum of v (amsgrad); empty without it
+  int64_t step = 0;            // number of completed steps (t of the bias corrections)
+  AlignedVector<float> m;      // first moment
+  AlignedVector<float> v;      // second moment
+  AlignedVector<float> v_max;  // running elementwise maximum of v (amsgrad); empty without it
 };
 
 class AdamW {

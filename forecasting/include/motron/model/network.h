@@ -19,6 +19,11 @@
 //   backward(model, gc, ws, OutputGrads<float>{d_logits, d_dq, d_mu, d_w, d_m, d_wp}, grad);
 // `grad` (layout.total entries) is accumulated into (+=), so zero it before the first part.
 //
+// Alignment: every buffer the network computes in (Model::params, the Workspace, the graph
+// cache) is 64-byte aligned (motron/aligned_vector.h), and backward() accumulates the gradient
+// in the workspace before adding it to `grad`, so the results do not depend on where the
+// caller's input, target or gradient arrays are placed (bit-reproducible training).
+//
 // Inference: Forecaster<float> fc(model, H, T); auto ws = fc.make_workspace();
 //            ForecastResult<float> r = fc.forecast(q, p, ws);   // thread-safe, allocation-free
 //
@@ -29,6 +34,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "motron/aligned_vector.h"
 #include "motron/model/mixture_loss.h"
 #include "motron/model/params.h"
 
@@ -55,7 +61,7 @@ struct GraphCache {
   std::vector<Mat> dec;      // dec[t] = rownorm(dec_pre[t]), used at decoder step t + 1
   // Column-major copies of the recurrent and head weights (inference only, see
   // tg::small_gemm): empty unless prepare_graphs(..., transposed_weights = true).
-  std::vector<S> wt_enc_hh, wt_dec_x, wt_dec_hh, wt_fc_q, wt_fc_cov;
+  AlignedVector<S> wt_enc_hh, wt_dec_x, wt_dec_hh, wt_fc_q, wt_fc_cov;
 };
 
 template <typename S>
@@ -87,15 +93,15 @@ class Workspace {
 
   // Outputs of the last forward(), in the layouts of mixture_loss.h, valid until the next call.
   int B = 0, T = 0;
-  std::vector<S> logits;  // [B][Z]
-  std::vector<S> pi;      // [B][Z]  softmax(logits)
-  std::vector<S> q0;      // [B][N][4]  q_{H-1}
-  std::vector<S> dq;      // [B][T][N][Z][4]  dq_t = Exp(v_t)
-  std::vector<S> mu;      // [B][T][N][Z][4]  q_t = dq_t (x) q_{t-1}
-  std::vector<S> w;       // [B][T][N][Z][6]  raw covariance head
-  std::vector<S> p0;      // [B][3]  p_{H-1}            (position branch only)
-  std::vector<S> m;       // [B][T][Z][3]  (W_p a + b_p)/f
-  std::vector<S> wp;      // [B][T][Z][6]  raw position covariance head
+  AlignedVector<S> logits;  // [B][Z]
+  AlignedVector<S> pi;      // [B][Z]  softmax(logits)
+  AlignedVector<S> q0;      // [B][N][4]  q_{H-1}
+  AlignedVector<S> dq;      // [B][T][N][Z][4]  dq_t = Exp(v_t)
+  AlignedVector<S> mu;      // [B][T][N][Z][4]  q_t = dq_t (x) q_{t-1}
+  AlignedVector<S> w;       // [B][T][N][Z][6]  raw covariance head
+  AlignedVector<S> p0;      // [B][3]  p_{H-1}            (position branch only)
+  AlignedVector<S> m;       // [B][T][Z][3]  (W_p a + b_p)/f
+  AlignedVector<S> wp;      // [B][T][Z][6]  raw position covariance head
 
   struct Impl;  // activations and scratch (network.cc)
   Impl& impl() { return *impl_; }
@@ -113,7 +119,9 @@ template <typename S>
 void forward(const Model<S>& model, const GraphCache<S>& gc, const NetInput<S>& in,
              Workspace<S>& ws);
 
-// Accumulates dL/dparams into grad[0..layout.total) for the inputs of the last forward().
+// Accumulates dL/dparams into grad[0..layout.total) for the inputs of the last forward(): the
+// gradient of this call is formed in the workspace's aligned buffer, then grad[i] += it (so a
+// zeroed `grad` receives it exactly, wherever `grad` is).
 template <typename S>
 void backward(const Model<S>& model, const GraphCache<S>& gc, Workspace<S>& ws,
               const OutputGrads<S>& g, S* grad);

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "motron/aligned_vector.h"
+
 namespace motron {
 
 // Sizes of one network. The position node (spec 13.1), when present, is the last node and has
@@ -79,13 +81,15 @@ struct TypeGroups {
   explicit TypeGroups(const NetShape& shape);
 };
 
-// The const part of a network: shape, layout and the flat parameter vector.
+// The const part of a network: shape, layout and the flat parameter vector (64-byte aligned, so
+// that the address of every block modulo the SIMD width is the same in every run: see
+// motron/aligned_vector.h).
 template <typename S>
 struct Model {
   NetShape shape;
   ParamLayout layout;
   TypeGroups groups;
-  std::vector<S> params;
+  AlignedVector<S> params;
 
   Model() = default;
   explicit Model(const NetShape& s) : shape(s), layout(s), groups(s), params(layout.total, S(0)) {}

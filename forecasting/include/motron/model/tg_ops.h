@@ -15,6 +15,7 @@
 #include <cmath>
 #include <vector>
 
+#include "motron/aligned_vector.h"
 #include "motron/model/params.h"
 
 namespace motron::tg {
@@ -215,7 +216,7 @@ void typed_forward_t(const TypeGroups& g, int ntypes, const WeightRef<S>& W, con
 
 // Column-major copies of the first ntypes type matrices of W (for typed_forward_t).
 template <typename S>
-void transpose_weights(const WeightRef<S>& W, int ntypes, std::vector<S>& out) {
+void transpose_weights(const WeightRef<S>& W, int ntypes, AlignedVector<S>& out) {
   out.resize(size_t(ntypes) * W.rows * W.cols);
   for (int k = 0; k < ntypes; ++k)
     MapM<S>(out.data() + size_t(k) * W.rows * W.cols, W.rows, W.cols) = W.map(k);

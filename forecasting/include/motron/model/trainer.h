@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "motron/aligned_vector.h"
 #include "motron/model/adamw.h"
 #include "motron/model/checkpoint.h"
 #include "motron/model/config.h"
@@ -77,7 +78,7 @@ class Trainer {
   std::unique_ptr<BatchSampler> sampler_;
   std::vector<TrainingBatch> val_batches_;
   std::vector<std::unique_ptr<ThreadWork>> work_;
-  std::vector<float> grad_;
+  AlignedVector<float> grad_;  // summed gradient (64-byte aligned, motron/aligned_vector.h)
   TrainingBatch batch_;
   int64_t iteration_ = 0;
   double best_val_;

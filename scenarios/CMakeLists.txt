@@ -18,6 +18,10 @@ add_library(motron_scenarios
   src/run_metrics.cc
   src/runner.cc
   src/run_render.cc
+  src/study.cc
+  src/study_driver.cc
+  src/report.cc
+  src/report_plots.cc
 )
 target_include_directories(motron_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_scenarios PUBLIC motron_sim motron_render motron_forecasting

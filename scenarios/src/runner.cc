@@ -272,7 +272,8 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
   PoseSequence truth_seq;
   std::ostringstream masks, trace;
   masks << "step,time_ms,dropped,mask\n";
-  trace << "step,time_ms,speed_scale,stop,risk,allowed_speed,nominal_speed,distance_m,task_error_m\n";
+  trace
+      << "step,time_ms,speed_scale,stop,risk,allowed_speed,nominal_speed,distance_m,task_error_m\n";
 
   double min_dist = std::numeric_limits<double>::infinity(), min_dist_any = min_dist;
   long contact_steps = 0, contact_events = 0, stops = 0, queries = 0, padded_queries = 0;

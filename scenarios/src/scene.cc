@@ -98,8 +98,8 @@ Scene::Scene(const Scenario& s, const Clip& clip) {
   option->SetAttribute("timestep", num(s.timestep).c_str());
   // Every human–robot geom pair within the proximity margin is a (mostly inactive) contact.
   tinyxml2::XMLElement* size = child_or_new(root, "size");
-  size->SetAttribute("nconmax", "2000");
-  size->SetAttribute("njmax", "4000");
+  size->SetAttribute("nconmax", "800");
+  size->SetAttribute("njmax", "600");
   tinyxml2::XMLElement* worldbody = child_or_new(root, "worldbody");
   for (tinyxml2::XMLElement* b = worldbody->FirstChildElement("body"); b;
        b = b->NextSiblingElement("body"))

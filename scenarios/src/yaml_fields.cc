@@ -113,6 +113,17 @@ YamlFields::YamlFields(YAML::Node node, std::string file, std::string prefix,
       overridden_(std::move(overridden)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
     fail("", "must be a mapping of fields");
+  // yaml-cpp keeps one of two equal keys silently; a repeated field is a mistake to report.
+  if (node_.IsMap()) {
+    std::set<std::string> seen;
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      if (!seen.insert(k).second)
+        throw Error(file_ +
+                    (yaml_line(it->first) > 0 ? ":" + std::to_string(yaml_line(it->first)) : "") +
+                    ": " + dotted(k) + " is given twice");
+    }
+  }
 }
 
 std::string YamlFields::dotted(const std::string& key) const {

@@ -5,3 +5,17 @@ motron_add_test(test_robot_models SOURCES test_robot_models.cc LIBS motron_sim)
 
 # Occlusion and sensor models: dropout, limb groups, line of sight, rotation noise, dropped frames.
 motron_add_test(test_occlusion SOURCES test_occlusion.cc LIBS motron_scenarios)
+
+# Studies (docs/studies.md): expansion and refusals; the study/merge/report CLI (shards + merge
+# byte-identical to one unsharded run, SIGKILL mid-study then rerun, a failing run recorded).
+motron_add_test(test_study SOURCES test_study.cc LIBS motron_scenarios)
+
+# Scenario files (fields, units, errors naming file/line/field, --set) and closed-loop runs
+# (reproducibility, oracle, safety stop / no stop, line of sight, outputs).
+motron_add_test(test_scenario_file SOURCES test_scenario_file.cc LIBS motron_scenarios)
+target_include_directories(test_scenario_file PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+motron_add_test(test_scenario_run SOURCES test_scenario_run.cc LIBS motron_scenarios)
+target_include_directories(test_scenario_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+motron_add_test(test_scenario_cli SOURCES test_scenario_cli.cc LIBS motron_scenarios)
+target_include_directories(test_scenario_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(test_scenario_cli motron-sim)

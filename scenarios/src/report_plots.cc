@@ -1,0 +1,1 @@
+#include "motron/scenarios/report.h"

@@ -1,0 +1,175 @@
+// Study files: expansion (grid x zip x seeds: counts, order, ids), refusals naming the field and
+// the line, plan round trip, shards.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "../test_util.h"
+#include "motron/error.h"
+#include "motron/scenarios/study.h"
+
+namespace motron::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A study file next to a copy of the example scenario (so relative paths resolve).
+std::string write_study(const std::string& name, const std::string& body) {
+  const std::string dir = test::scratch_dir("study_" + name);
+  const std::string base = test::source_path("scenarios/examples/handover_walk.yaml");
+  std::string text = test::read_file(base);
+  // The copy lives elsewhere: make its relative paths absolute.
+  const std::string ex = test::source_path("scenarios/examples/");
+  for (const std::string rel : {"../../assets/", "../../models/"}) {
+    size_t p;
+    while ((p = text.find(rel)) != std::string::npos) text.replace(p, rel.size(), ex + rel);
+  }
+  std::ofstream(dir + "/base.yaml") << text;
+  const std::string path = dir + "/study.yaml";
+  std::ofstream(path) << body;
+  return path;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    load_study(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Study, GridZipSeedsExpandInOrder) {
+  const std::string p = write_study("expand",
+                                    "name: expand\n"
+                                    "base: base.yaml\n"
+                                    "overrides:\n"
+                                    "  duration_ms: 2200\n"
+                                    "grid:\n"
+                                    "  occlusion.0.rate: [0.0, 0.3, 0.6]\n"
+                                    "  forecaster.type: [zero-velocity, oracle]\n"
+                                    "zip:\n"
+                                    "  - human.yaw_deg: [90, 60]\n"
+                                    "    human.time_offset_ms: [0, 1000]\n"
+                                    "seeds: [1, 2]\n");
+  const Study st = load_study(p);
+  ASSERT_EQ(st.runs.size(), 3u * 2u * 2u * 2u);
+  EXPECT_EQ(st.fields, (std::vector<std::string>{"occlusion.0.rate", "forecaster.type",
+                                                 "human.yaw_deg", "human.time_offset_ms", "seed"}));
+  EXPECT_EQ(st.fixed, std::vector<std::string>{"duration_ms=2200"});
+  // Last dimension fastest.
+  EXPECT_EQ(st.runs[0].values, (std::vector<std::string>{"0.0", "zero-velocity", "90", "0", "1"}));
+  EXPECT_EQ(st.runs[1].values, (std::vector<std::string>{"0.0", "zero-velocity", "90", "0", "2"}));
+  EXPECT_EQ(st.runs[2].values,
+            (std::vector<std::string>{"0.0", "zero-velocity", "60", "1000", "1"}));
+  EXPECT_EQ(st.runs[4].values, (std::vector<std::string>{"0.0", "oracle", "90", "0", "1"}));
+  EXPECT_EQ(st.runs[23].values, (std::vector<std::string>{"0.6", "oracle", "60", "1000", "2"}));
+  EXPECT_EQ(st.runs[0].id, "r0000-0.0_zero-velocity_90_0_1");
+  EXPECT_EQ(st.runs[23].id, "r0023-0.6_oracle_60_1000_2");
+  EXPECT_EQ(st.runs[4].forecaster, "oracle");
+  EXPECT_EQ(st.runs[1].seed, 2u);
+  EXPECT_EQ(st.runs[0].overrides.front(), "duration_ms=2200");
+  EXPECT_EQ(st.report.occlusion, "occlusion.0.rate");
+  EXPECT_EQ(st.report.clip, "human.yaw_deg");
+  // The plan round-trips and is the same study.
+  const Study back = parse_study_plan(study_plan_text(st), "plan.yaml");
+  EXPECT_TRUE(same_plan(st, back));
+  EXPECT_EQ(back.runs[23].id, st.runs[23].id);
+  EXPECT_EQ(study_plan_text(back), study_plan_text(st));
+}
+
+TEST(Study, NoSweepIsOneRun) {
+  const Study st = load_study(write_study("single", "base: base.yaml\n"));
+  ASSERT_EQ(st.runs.size(), 1u);
+  EXPECT_EQ(st.runs[0].id, "r0000");
+  EXPECT_EQ(st.name, "study");
+}
+
+TEST(Study, RefusesUnknownFieldNamingLine) {
+  const std::string e = error_of(write_study("unknown",
+                                             "base: base.yaml\n"
+                                             "grid:\n"
+                                             "  forecaster.type: [oracle]\n"
+                                             "  forecaster.typo: [1, 2]\n"));
+  EXPECT_NE(e.find("study.yaml:4: grid.forecaster.typo"), std::string::npos) << e;
+  EXPECT_NE(e.find("not a known field"), std::string::npos) << e;
+}
+
+TEST(Study, RefusesEmptyList) {
+  const std::string e = error_of(write_study("empty",
+                                             "base: base.yaml\n"
+                                             "grid:\n"
+                                             "  forecaster.type: []\n"));
+  EXPECT_NE(e.find("study.yaml:3: grid.forecaster.type must not be an empty list"),
+            std::string::npos)
+      << e;
+}
+
+TEST(Study, RefusesMismatchedZip) {
+  const std::string e = error_of(write_study("zip",
+                                             "base: base.yaml\n"
+                                             "zip:\n"
+                                             "  - human.yaw_deg: [0, 90, 180]\n"
+                                             "    human.time_offset_ms: [0, 500]\n"));
+  EXPECT_NE(e.find("study.yaml:4: zip.0.human.time_offset_ms has 2 values but "
+                   "zip.0.human.yaw_deg has 3"),
+            std::string::npos)
+      << e;
+}
+
+TEST(Study, RefusesBadValueNamingFieldAndLine) {
+  const std::string e = error_of(write_study("range",
+                                             "base: base.yaml\n"
+                                             "seeds: [1]\n"
+                                             "grid:\n"
+                                             "  occlusion.0.rate: [0.1, 5]\n"));
+  EXPECT_NE(e.find("study.yaml:4: grid.occlusion.0.rate = 5"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be in"), std::string::npos) << e;
+}
+
+TEST(Study, RefusesUnknownStudyKeyAndDoubleSweep) {
+  std::string e = error_of(write_study("key", "base: base.yaml\nsweep: {}\n"));
+  EXPECT_NE(e.find("study.yaml:2: sweep is not a known field"), std::string::npos) << e;
+  e = error_of(write_study("twice",
+                           "base: base.yaml\n"
+                           "overrides: {seed: 3}\n"
+                           "seeds: [1, 2]\n"));
+  EXPECT_NE(e.find("study.yaml:3: seeds: seed is already set by overrides.seed"), std::string::npos)
+      << e;
+  e = error_of(write_study("notlist", "base: base.yaml\ngrid:\n  seed: 3\n"));
+  EXPECT_NE(e.find("study.yaml:3: grid.seed must be a list"), std::string::npos) << e;
+  e = error_of(write_study("nobase", "base: nothere.yaml\n"));
+  EXPECT_NE(e.find("study.yaml:1: base names a file that does not exist"), std::string::npos) << e;
+}
+
+TEST(Study, ShardsPartitionRuns) {
+  EXPECT_EQ(parse_shard("").count, 1);
+  const Shard s = parse_shard("2/3");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 3);
+  EXPECT_TRUE(s.contains(1));
+  EXPECT_TRUE(s.contains(4));
+  EXPECT_FALSE(s.contains(0));
+  EXPECT_THROW(parse_shard("0/3"), Error);
+  EXPECT_THROW(parse_shard("4/3"), Error);
+  EXPECT_THROW(parse_shard("a/3"), Error);
+  setenv("SLURM_ARRAY_TASK_ID", "3", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "0", 1);
+  const Shard sl = parse_shard("slurm");
+  EXPECT_EQ(sl.index, 4);
+  EXPECT_EQ(sl.count, 4);
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  EXPECT_THROW(parse_shard("slurm"), Error);
+}
+
+TEST(Study, CsvCells) {
+  EXPECT_EQ(csv_cell("abc"), "abc");
+  EXPECT_EQ(csv_cell("[-3, 0]"), "\"[-3, 0]\"");
+  EXPECT_EQ(csv_cell("a\"b"), "\"a\"\"b\"");
+}
+
+}  // namespace
+}  // namespace motron::scenarios

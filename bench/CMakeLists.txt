@@ -22,3 +22,7 @@ target_compile_definitions(bench_import PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURC
 add_executable(bench_render bench_render.cc)
 target_link_libraries(bench_render PRIVATE benchmark::benchmark motron_render)
 target_compile_definitions(bench_render PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_executable(bench_scenario bench_scenario.cc)
+target_link_libraries(bench_scenario PRIVATE benchmark::benchmark motron_scenarios)
+target_compile_definitions(bench_scenario PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

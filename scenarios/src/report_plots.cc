@@ -1,1 +1,247 @@
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "motron/error.h"
 #include "motron/scenarios/report.h"
+#include "motron/scenarios/study.h"
+#include "report_internal.h"
+
+namespace motron::scenarios::report {
+
+double t_quantile_975(int df) {
+  static const double t[] = {0,     12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365,
+                             2.306, 2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+                             2.120, 2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069,
+                             2.064, 2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
+  if (df < 1) return NAN;
+  if (df <= 30) return t[df];
+  return 1.960 + 2.4 / df;  // within 0.002 of the exact quantile above 30
+}
+
+Cell summarize(const std::vector<double>& values) {
+  Cell c;
+  double sum = 0;
+  for (double v : values)
+    if (std::isfinite(v)) {
+      sum += v;
+      ++c.n;
+    }
+  if (c.n == 0) {
+    c.mean = c.lo = c.hi = NAN;
+    return c;
+  }
+  c.mean = sum / c.n;
+  double ss = 0;
+  for (double v : values)
+    if (std::isfinite(v)) ss += (v - c.mean) * (v - c.mean);
+  const double half = c.n > 1 ? t_quantile_975(c.n - 1) * std::sqrt(ss / (c.n - 1) / c.n) : 0;
+  c.lo = c.mean - half;
+  c.hi = c.mean + half;
+  return c;
+}
+
+std::string number_text(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+namespace {
+
+std::string gp_quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string gp_number(double v) {
+  return std::isfinite(v) ? number_text(v) : "NaN";
+}
+
+// Categorical x: the union of the series' labels in first-seen order.
+std::vector<std::string> categories(const PlotSpec& p) {
+  std::vector<std::string> cats;
+  for (const Series& s : p.series)
+    for (const Point& pt : s.points) {
+      bool seen = false;
+      for (const std::string& c : cats) seen = seen || c == pt.xlabel;
+      if (!seen) cats.push_back(pt.xlabel);
+    }
+  return cats;
+}
+
+std::string line_script(const PlotSpec& p) {
+  std::ostringstream gp;
+  const std::vector<std::string> cats = categories(p);
+  for (size_t i = 0; i < p.series.size(); ++i) {
+    gp << "$d" << i << " << EOD\n";
+    for (const Point& pt : p.series[i].points) {
+      double x = pt.x;
+      if (p.categorical_x)
+        for (size_t c = 0; c < cats.size(); ++c)
+          if (cats[c] == pt.xlabel) x = double(c);
+      gp << gp_number(x) << ' ' << gp_number(pt.cell.mean) << ' ' << gp_number(pt.cell.lo) << ' '
+         << gp_number(pt.cell.hi) << '\n';
+    }
+    gp << "EOD\n";
+  }
+  if (p.categorical_x) {
+    gp << "set xrange [-0.5:" << (double(cats.size()) - 0.5) << "]\nset xtics (";
+    for (size_t c = 0; c < cats.size(); ++c) gp << (c ? ", " : "") << gp_quote(cats[c]) << ' ' << c;
+    gp << ")\n";
+  }
+  gp << "plot ";
+  for (size_t i = 0; i < p.series.size(); ++i)
+    gp << (i ? ", " : "") << "$d" << i
+       << " using 1:2:3:4 with yerrorlines lw 1.5 pt 7 ps 0.6 title "
+       << gp_quote(p.series[i].label);
+  gp << '\n';
+  return gp.str();
+}
+
+std::string bar_script(const PlotSpec& p) {
+  std::ostringstream gp;
+  const std::vector<std::string> cats = categories(p);
+  gp << "$d << EOD\n";
+  for (const std::string& c : cats) {
+    gp << gp_quote(c);
+    for (const Series& s : p.series) {
+      Cell cell;
+      cell.mean = cell.lo = cell.hi = NAN;
+      for (const Point& pt : s.points)
+        if (pt.xlabel == c) cell = pt.cell;
+      gp << ' ' << gp_number(cell.mean) << ' ' << gp_number(cell.lo) << ' ' << gp_number(cell.hi);
+    }
+    gp << '\n';
+  }
+  gp << "EOD\n";
+  gp << "set style data histograms\nset style histogram errorbars gap 2 lw 1\n"
+        "set style fill solid 0.6 border -1\nset boxwidth 0.9\nset yrange [0:*]\n";
+  gp << "plot ";
+  for (size_t i = 0; i < p.series.size(); ++i) {
+    const int c = 2 + 3 * int(i);
+    gp << (i ? ", " : "") << "$d using " << c << ":" << c + 1 << ":" << c + 2
+       << (i == 0 ? ":xtic(1)" : "") << " title " << gp_quote(p.series[i].label);
+  }
+  gp << '\n';
+  return gp.str();
+}
+
+}  // namespace
+
+void gnuplot_svg(const PlotSpec& p, const std::string& svg_path) {
+  std::ostringstream gp;
+  gp << "set terminal svg size 760,460 noenhanced font 'sans,12' background rgb 'white'\n"
+     << "set output " << gp_quote(svg_path) << "\n"
+     << "set title " << gp_quote(p.title) << "\nset xlabel " << gp_quote(p.xlabel)
+     << "\nset ylabel " << gp_quote(p.ylabel) << "\n"
+     << "set grid ytics lc rgb '#dddddd'\nset key outside right top box\nset datafile missing "
+        "'NaN'\n";
+  gp << (p.bars ? bar_script(p) : line_script(p));
+  gp << "set output\n";
+  const std::string cmd = "gnuplot 2>" + svg_path + ".log";
+  FILE* pipe = popen(cmd.c_str(), "w");
+  if (!pipe) throw Error("report: cannot start gnuplot (install gnuplot-nox)");
+  const std::string script = gp.str();
+  fwrite(script.data(), 1, script.size(), pipe);
+  const int st = pclose(pipe);
+  std::ofstream(svg_path + ".gp") << script;
+  if (st != 0) {
+    const std::string log = read_file_bytes(svg_path + ".log");
+    throw Error(
+        "report: gnuplot failed for " + svg_path +
+        (st == 127 << 8 ? " (gnuplot is not installed: apt-get install gnuplot-nox)" : ": " + log));
+  }
+  std::remove((svg_path + ".log").c_str());
+}
+
+std::string plot_table_csv(const PlotSpec& p) {
+  std::string out = "series," + csv_cell(p.xlabel) + ",n,mean,ci95_low,ci95_high\n";
+  for (const Series& s : p.series)
+    for (const Point& pt : s.points)
+      out += csv_cell(s.label) + "," +
+             csv_cell(p.categorical_x || p.bars ? pt.xlabel : number_text(pt.x)) + "," +
+             std::to_string(pt.cell.n) + "," + number_text(pt.cell.mean) + "," +
+             (pt.cell.n > 1 ? number_text(pt.cell.lo) : "") + "," +
+             (pt.cell.n > 1 ? number_text(pt.cell.hi) : "") + "\n";
+  return out;
+}
+
+std::string plot_table_html(const PlotSpec& p) {
+  std::ostringstream h;
+  h << "<table><tr><th>series</th><th>" << html_escape(p.xlabel)
+    << "</th><th>n</th><th>mean</th><th>95% CI</th></tr>\n";
+  for (const Series& s : p.series)
+    for (const Point& pt : s.points) {
+      h << "<tr><td>" << html_escape(s.label) << "</td><td>"
+        << html_escape(p.categorical_x || p.bars ? pt.xlabel : number_text(pt.x)) << "</td><td>"
+        << pt.cell.n << "</td><td>" << number_text(pt.cell.mean) << "</td><td>";
+      if (pt.cell.n > 1)
+        h << "[" << number_text(pt.cell.lo) << ", " << number_text(pt.cell.hi) << "]";
+      else
+        h << "&ndash;";
+      h << "</td></tr>\n";
+    }
+  h << "</table>\n";
+  return h.str();
+}
+
+std::string base64(const std::string& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v =
+        (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
+    out += k[v >> 18];
+    out += k[(v >> 12) & 63];
+    out += k[(v >> 6) & 63];
+    out += k[v & 63];
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16;
+    out += k[v >> 18];
+    out += k[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8;
+    out += k[v >> 18];
+    out += k[(v >> 12) & 63];
+    out += k[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace motron::scenarios::report

@@ -260,7 +260,7 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
   std::vector<uint8_t> exempt(static_cast<size_t>(J), 0);
   for (int j : st.exempt) exempt[size_t(j)] = 1;
 
-  Observation obs;
+  Observation obs, held;
   obs.local.resize(static_cast<size_t>(J));
   obs.visible.assign(static_cast<size_t>(J), 1);
   std::vector<Vec3d> true_world(static_cast<size_t>(J)), obs_world(static_cast<size_t>(J)),
@@ -341,6 +341,16 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
       ctx.human_root_body = st.scene->human_root_body();
       ctx.robot_root_body = st.scene->robot().root_body;
       st.occlusion.apply(ctx, &obs);
+      // A dropped frame delivers nothing new: everyone downstream (forecaster, safety layer,
+      // targets) sees the previous observation.
+      if (obs.dropped && k > 0) {
+        obs.local = held.local;
+        obs.visible = held.visible;
+        obs.root_translation = held.root_translation;
+      }
+      held.local = obs.local;
+      held.visible = obs.visible;
+      held.root_translation = obs.root_translation;
       std::string mask(static_cast<size_t>(J), '1');
       for (int j = 0; j < J; ++j) {
         mask[size_t(j)] = obs.visible[size_t(j)] ? '1' : '0';
@@ -409,6 +419,8 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
           M.add("joint_angle_error_rad", hms, "all",
                 geodesic(pred[size_t(j)], truth_pose[size_t(j)]));
           M.add("joint_position_error_mm", hms, g, 1000 * (pp[size_t(j)] - tp[size_t(j)]).norm());
+          M.add("joint_position_error_mm", hms, "all",
+                1000 * (pp[size_t(j)] - tp[size_t(j)]).norm());
           if (forecast->distribution) {
             const double sd = forecast->distribution->rotation_std(kk - 1, j);
             M.add("predicted_rotation_std_rad", hms, g, sd);
@@ -460,7 +472,7 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
     {
       StageTimer timer{&tm, "safety"};
       if (s.safety.rule == SafetyRule::kForecast)
-        dec = st.safety->forecast_rule(t, forecast, step_s, obs, obs_world, plan,
+        dec = st.safety->forecast_rule(t, forecast, forecast_present, step_s, obs, obs_world, plan,
                                        mix_seed(s.seed, 1000000 + uint64_t(k)));
       else if (s.safety.rule == SafetyRule::kIso)
         dec = st.safety->iso_rule(t, obs, obs_world, d, st.task->nominal_speed());

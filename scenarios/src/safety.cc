@@ -36,6 +36,21 @@ double SafetyLayer::clearance(const mjData* d, const std::vector<Vec3d>& points,
   return best;
 }
 
+bool SafetyLayer::any_within(const mjData* d, const std::vector<Vec3d>& points,
+                             const std::vector<uint8_t>* visible, double limit) const {
+  const double reach = limit + spec_.body_radius_m;
+  for (size_t j = 0; j < points.size(); ++j) {
+    if (exempt_[j] || (visible && !(*visible)[j])) continue;
+    for (int g : geoms_) {
+      const Vec3d c(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
+      const double r = m_->geom_rbound[g];
+      if (r > 0 && (points[j] - c).squaredNorm() >= (reach + r) * (reach + r)) continue;
+      if (point_geom_distance(m_, d, g, points[j]) - spec_.body_radius_m < limit) return true;
+    }
+  }
+  return false;
+}
+
 SafetyDecision SafetyLayer::finish(double t, double value, bool by_risk) {
   SafetyDecision out;
   if (by_risk) {
@@ -56,31 +71,33 @@ SafetyDecision SafetyLayer::finish(double t, double value, bool by_risk) {
   return out;
 }
 
-SafetyDecision SafetyLayer::forecast_rule(double t, const Forecast* f, double step_s,
-                                          const Observation& obs,
+SafetyDecision SafetyLayer::forecast_rule(double t, const Forecast* f, double present_s,
+                                          double step_s, const Observation& obs,
                                           const std::vector<Vec3d>& observed_world,
                                           const RobotPlan& plan, uint64_t seed) {
   const double limit = spec_.separation_m;
   // Step 0: the present as observed (certain).
   plan(0.0, scratch_);
-  if (clearance(scratch_, observed_world, &obs.visible) < limit) return finish(t, 1.0, true);
+  if (any_within(scratch_, observed_world, &obs.visible, limit)) return finish(t, 1.0, true);
   if (!f || f->point.frames() == 0) return finish(t, 0.0, true);
 
   // The futures: samples of the distribution, or the point forecast as one certain sample.
+  // Forecast step k lies at present + (k + 1) step_s; the robot's plan is relative to now, so
+  // a forecast made a few control steps ago is compared at the right instants.
+  const int first = std::max(0, int(std::ceil((t - present_s) / step_s - 1 - 1e-9)));
+  const int last = std::min(f->point.frames(),
+                            int(std::floor((t + spec_.horizon_s - present_s) / step_s - 1e-9)));
   const PoseSequence* futures = &f->point;
   int count = 1;
   if (f->distribution) {
-    f->distribution->sample_into(spec_.samples, seed, &samples_, &modes_);
+    f->distribution->sample_into(spec_.samples, seed, &samples_, &modes_, last);
     futures = samples_.data();
     count = spec_.samples;
   }
-  const int steps =
-      std::min(f->point.frames(), std::max(1, int(std::lround(spec_.horizon_s / step_s))));
   const int J = skel_.num_joints();
-  hit_.assign(size_t(count), 0);
   double risk = 0;
-  for (int k = 0; k < steps; ++k) {
-    plan((k + 1) * step_s, scratch_);
+  for (int k = first; k < last; ++k) {
+    plan(present_s + (k + 1) * step_s - t, scratch_);
     int hits_here = 0;
     for (int s = 0; s < count; ++s) {
       const PoseSequence& seq = futures[s];
@@ -89,10 +106,7 @@ SafetyDecision SafetyLayer::forecast_rule(double t, const Forecast* f, double st
       if (skel_.is_static[0]) local_[0] = obs.local[0];
       forward_kinematics<double>(skel_, local_.data(), seq.root_translation[size_t(k)], true,
                                  pos_.data(), rot_.data());
-      if (clearance(scratch_, pos_, nullptr) < limit) {
-        ++hits_here;
-        hit_[size_t(s)] = 1;
-      }
+      hits_here += any_within(scratch_, pos_, nullptr, limit);
     }
     risk = std::max(risk, double(hits_here) / count);
   }

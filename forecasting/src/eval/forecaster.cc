@@ -14,7 +14,7 @@ void PoseSequence::resize(int frames, int num_joints) {
 }
 
 void ForecastDistribution::sample_into(int count, uint64_t seed, std::vector<PoseSequence>* out,
-                                       std::vector<int>* modes) const {
+                                       std::vector<int>* modes, int) const {
   *out = sample(count, seed);
   if (modes) modes->assign(size_t(count), -1);
 }

@@ -113,13 +113,17 @@ class MotronDistribution : public ForecastDistribution {
   }
 
   void sample_into(int count, uint64_t seed, std::vector<PoseSequence>* out_seq,
-                   std::vector<int>* modes) const override {
+                   std::vector<int>* modes, int steps = -1) const override {
+    // Steps are the leading axis of every output, so the first `steps` are a valid view.
+    const int T = steps > 0 ? std::min(steps, this->T) : this->T;
+    MixtureView<float> v = view();
+    v.T = T;
     std::vector<float>& q = sample_q_;
     std::vector<float>& p = sample_p_;
     q.resize(size_t(count) * T * N * 4);
     p.resize(position ? size_t(count) * T * 3 : 0);
     sample_k_.resize(size_t(count));
-    sample_mixture(view(), count, seed, q.data(), position ? p.data() : nullptr, sample_k_.data());
+    sample_mixture(v, count, seed, q.data(), position ? p.data() : nullptr, sample_k_.data());
     if (modes) modes->assign(sample_k_.begin(), sample_k_.end());
     std::vector<PoseSequence>& out = *out_seq;
     if (int(out.size()) != count) out.resize(size_t(count));

@@ -44,9 +44,10 @@ class ForecastDistribution {
   virtual std::vector<PoseSequence> sample(int count, uint64_t seed) const = 0;
   // The same into caller-owned storage (reused between calls, so a control loop does not
   // allocate once warmed up), with the mixture mode each sample was drawn from (-1 if the
-  // distribution has no modes). The default calls sample().
+  // distribution has no modes). `steps` > 0 samples only the first `steps` steps (the same
+  // numbers as the full draw would give there is not promised). The default calls sample().
   virtual void sample_into(int count, uint64_t seed, std::vector<PoseSequence>* out,
-                           std::vector<int>* modes) const;
+                           std::vector<int>* modes, int steps = -1) const;
   // Predicted standard deviation of joint `joint`'s rotation at forecast step `step` (0-based):
   // sqrt(trace(Sigma) / 3) of the mixture, in radians; NaN where the distribution has none.
   virtual double rotation_std(int step, int joint) const;

@@ -48,10 +48,11 @@ class SafetyLayer {
               std::vector<int> robot_geoms, std::vector<int> exempt_joints);
 
   // Rule "forecast". `forecast` may be null (no forecaster: only the present counts);
+  // present_s is the time of the forecast's last history frame;
   // `observed_world` are the observed joint positions (visible ones are used); step_s is the
   // forecast's step; `root_rotation` the observed root orientation, used when the forecast
   // does not forecast joint 0.
-  SafetyDecision forecast_rule(double t, const Forecast* forecast, double step_s,
+  SafetyDecision forecast_rule(double t, const Forecast* forecast, double present_s, double step_s,
                                const Observation& obs, const std::vector<Vec3d>& observed_world,
                                const RobotPlan& plan, uint64_t sample_seed);
   // Rule "iso". `robot_speed` = the robot's nominal speed of the fastest point (m/s).
@@ -62,6 +63,11 @@ class SafetyLayer {
   // Minimum distance from the non-exempt points to the robot geoms in `d` (inflation included).
   double clearance(const mjData* d, const std::vector<Vec3d>& points,
                    const std::vector<uint8_t>* visible) const;
+
+  // True when some non-exempt point (inflated) is closer than `limit` to a robot geom in d:
+  // bounding spheres first, exact distances only near them, stopping at the first hit.
+  bool any_within(const mjData* d, const std::vector<Vec3d>& points,
+                  const std::vector<uint8_t>* visible, double limit) const;
 
   const SafetySpec& spec() const { return spec_; }
 
@@ -79,7 +85,6 @@ class SafetyLayer {
   std::vector<int> modes_;
   std::vector<Vec3d> pos_;
   std::vector<Quatd> rot_, local_;
-  std::vector<uint8_t> hit_;
 
  public:
   ~SafetyLayer();

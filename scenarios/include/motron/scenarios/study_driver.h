@@ -24,11 +24,11 @@ struct StudyOptions {
 };
 
 struct StudyOutcome {
-  int total = 0;        // runs in the study
-  int selected = 0;     // ... in this shard
-  int already = 0;      // finished before this call
-  int finished = 0;     // finished by this call
-  int failed = 0;       // failed in this call
+  int total = 0;             // runs in the study
+  int selected = 0;          // ... in this shard
+  int already = 0;           // finished before this call
+  int finished = 0;          // finished by this call
+  int failed = 0;            // failed in this call
   bool interrupted = false;  // SIGINT/SIGTERM: stopped early (rerun to continue)
   double wall_s = 0;
 };

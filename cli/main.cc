@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   motron::cli::add_convert_verb(app);
   motron::cli::add_export_model_verb(app);
   motron::cli::add_run_verb(app);
+  motron::cli::add_study_verbs(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,11 +1,423 @@
 #include "motron/scenarios/report.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+#include "motron/atomic_file.h"
 #include "motron/error.h"
+#include "motron/scenarios/study.h"
+#include "report_internal.h"
 
 namespace motron::scenarios {
 
+namespace fs = std::filesystem;
+using namespace report;
+
+namespace {
+
+struct Row {
+  int run = 0;
+  std::string metric, group;
+  int horizon = -1;
+  double value = NAN;
+};
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::vector<Row> read_results(const Study& st, const std::string& dir) {
+  std::map<std::string, int> index;
+  for (const StudyRun& r : st.runs) index[r.id] = r.index;
+  std::istringstream in(read_file_bytes((fs::path(dir) / "results.csv").string()));
+  std::string line;
+  std::getline(in, line);
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> c = split_csv_line(line);
+    if (c.size() < 5 || !index.count(c[0])) continue;
+    const size_t n = c.size();
+    Row r;
+    r.run = index[c[0]];
+    r.metric = c[n - 4];
+    r.horizon = c[n - 3].empty() ? -1 : std::atoi(c[n - 3].c_str());
+    r.group = c[n - 2];
+    char* end = nullptr;
+    r.value = std::strtod(c[n - 1].c_str(), &end);
+    if (end == c[n - 1].c_str()) r.value = NAN;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// What the report knows of each run: its occlusion level and clip (swept values) and the
+// forecaster and safety rule of its scenario.
+struct RunInfo {
+  std::string occlusion = "-", clip = "-", forecaster, safety;
+};
+
+int field_index(const Study& st, const std::string& field) {
+  for (size_t k = 0; k < st.fields.size(); ++k)
+    if (st.fields[k] == field) return int(k);
+  return -1;
+}
+
+std::vector<RunInfo> run_infos(const Study& st) {
+  const int occ = field_index(st, st.report.occlusion), clip = field_index(st, st.report.clip);
+  std::vector<RunInfo> out;
+  for (const StudyRun& r : st.runs) {
+    RunInfo i;
+    if (occ >= 0) i.occlusion = r.values[size_t(occ)];
+    if (clip >= 0) i.clip = r.values[size_t(clip)];
+    i.forecaster = r.forecaster;
+    i.safety = r.safety;
+    out.push_back(i);
+  }
+  return out;
+}
+
+// Values collected per (series, x) in first-seen order of both.
+class Grouping {
+ public:
+  void add(const std::string& series, double x, const std::string& xlabel, double v) {
+    size_t s = 0;
+    while (s < series_.size() && series_[s].first != series) ++s;
+    if (s == series_.size()) series_.push_back({series, {}});
+    auto& pts = series_[s].second;
+    size_t p = 0;
+    while (p < pts.size() && pts[p].xlabel != xlabel) ++p;
+    if (p == pts.size()) pts.push_back({x, xlabel, {}});
+    pts[p].values.push_back(v);
+  }
+
+  std::vector<Series> series(bool sort_x) const {
+    std::vector<Series> out;
+    for (const auto& [label, pts] : series_) {
+      Series s;
+      s.label = label;
+      bool any = false;
+      for (const auto& p : pts) {
+        Point pt;
+        pt.x = p.x;
+        pt.xlabel = p.xlabel;
+        pt.cell = summarize(p.values);
+        any = any || pt.cell.n > 0;
+        s.points.push_back(pt);
+      }
+      if (sort_x)
+        std::stable_sort(s.points.begin(), s.points.end(),
+                         [](const Point& a, const Point& b) { return a.x < b.x; });
+      if (any) out.push_back(s);
+    }
+    return out;
+  }
+
+ private:
+  struct Pts {
+    double x;
+    std::string xlabel;
+    std::vector<double> values;
+  };
+  std::vector<std::pair<std::string, std::vector<Pts>>> series_;
+};
+
+std::string occ_label(const Study& st, const std::string& level) {
+  if (st.report.occlusion.empty()) return "";
+  return ", " + st.report.occlusion + "=" + level;
+}
+
+PlotSpec against_horizon(const Study& st, const std::vector<Row>& rows,
+                         const std::vector<RunInfo>& info, const std::string& metric,
+                         const std::string& group, const std::string& ylabel) {
+  Grouping g;
+  for (const Row& r : rows)
+    if (r.metric == metric && r.group == group && r.horizon >= 0) {
+      const RunInfo& i = info[size_t(r.run)];
+      g.add(i.forecaster + occ_label(st, i.occlusion), r.horizon, std::to_string(r.horizon),
+            r.value);
+    }
+  PlotSpec p;
+  p.name = metric + "_vs_horizon";
+  p.title = metric + " (" + group + " joints) against horizon, per forecaster and occlusion level";
+  p.xlabel = "horizon_ms";
+  p.ylabel = ylabel;
+  p.series = g.series(true);
+  return p;
+}
+
+int max_horizon(const std::vector<Row>& rows, const std::string& metric) {
+  int h = -1;
+  for (const Row& r : rows)
+    if (r.metric == metric) h = std::max(h, r.horizon);
+  return h;
+}
+
+PlotSpec uncertainty_plot(const Study& st, const std::vector<Row>& rows,
+                          const std::vector<RunInfo>& info) {
+  const std::string metric = "predicted_rotation_std_rad";
+  const int h = max_horizon(rows, metric);
+  Grouping g;
+  for (const Row& r : rows)
+    if (r.metric == metric && r.horizon == h && (r.group == "occluded" || r.group == "visible")) {
+      const RunInfo& i = info[size_t(r.run)];
+      g.add(i.forecaster + ", " + r.group + " joints", 0, i.occlusion, r.value);
+    }
+  PlotSpec p;
+  p.name = "uncertainty_occluded_vs_visible";
+  p.title =
+      "predicted rotation std at " + std::to_string(h) + " ms: occluded against visible joints";
+  p.xlabel = st.report.occlusion.empty() ? "occlusion level" : st.report.occlusion;
+  p.ylabel = "predicted_rotation_std_rad";
+  p.categorical_x = true;
+  p.series = g.series(false);
+  return p;
+}
+
+PlotSpec safety_plot(const std::vector<Row>& rows, const std::vector<RunInfo>& info,
+                     const std::string& metric, const std::string& group,
+                     const std::string& title) {
+  Grouping g;
+  for (const Row& r : rows)
+    if (r.metric == metric && r.group == group) {
+      const RunInfo& i = info[size_t(r.run)];
+      g.add("safety " + i.safety, 0, i.forecaster, r.value);
+    }
+  PlotSpec p;
+  p.name = metric + "_per_forecaster";
+  p.title = title;
+  p.xlabel = "forecaster";
+  p.ylabel = metric;
+  p.bars = true;
+  p.series = g.series(false);
+  return p;
+}
+
+std::vector<PlotSpec> all_plots(const Study& st, const std::vector<Row>& rows) {
+  const std::vector<RunInfo> info = run_infos(st);
+  std::vector<PlotSpec> plots;
+  plots.push_back(against_horizon(st, rows, info, "mae_l2", "all", "mae_l2 (Euler-angle L2, rad)"));
+  plots.push_back(against_horizon(st, rows, info, "joint_angle_error_rad", "all",
+                                  "joint_angle_error_rad (geodesic, rad)"));
+  plots.push_back(uncertainty_plot(st, rows, info));
+  PlotSpec nll = against_horizon(st, rows, info, "nll", "all", "nll (nats)");
+  nll.name = "nll_per_occlusion";
+  nll.title = "NLL of the true future against horizon, per occlusion level";
+  plots.push_back(nll);
+  plots.push_back(safety_plot(rows, info, "min_distance_m", "body",
+                              "minimum human-robot distance per forecaster and safety rule"));
+  plots.push_back(safety_plot(rows, info, "protective_stops", "robot",
+                              "protective stops per forecaster and safety rule"));
+  plots.push_back(safety_plot(rows, info, "task_time_s", "task",
+                              "task time (successful runs) per forecaster and safety rule"));
+  plots.push_back(safety_plot(rows, info, "task_success", "task",
+                              "task success rate per forecaster and safety rule"));
+  return plots;
+}
+
+// ---- the representative run ----
+
+int representative_run(const Study& st, const std::string& dir) {
+  if (st.report.video_run >= 0) return st.report.video_run;
+  const std::vector<RunInfo> info = run_infos(st);
+  // The last occlusion level in sweep order is taken as the highest.
+  std::string last_level;
+  for (const RunInfo& i : info) last_level = i.occlusion;
+  for (const StudyRun& r : st.runs)
+    if (r.forecaster == "motron" && info[size_t(r.index)].occlusion == last_level &&
+        run_finished(dir, r))
+      return r.index;
+  for (const StudyRun& r : st.runs)
+    if (run_finished(dir, r)) return r.index;
+  return -1;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("/proc/self/exe") : p.string();
+}
+
+// `motron-sim run BASE --render` of the run into DIR/report/representative; false on failure.
+bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
+                const std::string& exe, std::ostream* log) {
+  std::vector<std::string> args = {exe, "run", st.base_path, "--out", out_dir, "--render"};
+  for (const std::string& o : r.overrides) {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  fs::create_directories(out_dir);
+  const std::string log_path = out_dir + "/log.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = std::freopen(log_path.c_str(), "w", stdout);
+    if (f) dup2(fileno(stdout), 2);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  if (pid < 0) return false;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ok && log) *log << "report: rendering " << r.id << " failed; see " << log_path << '\n';
+  return ok;
+}
+
+std::string run_values_text(const Study& st, const StudyRun& r) {
+  std::string s;
+  for (size_t k = 0; k < st.fields.size(); ++k)
+    s += (s.empty() ? "" : ", ") + st.fields[k] + "=" + r.values[k];
+  return s;
+}
+
+std::string video_section(const Study& st, const std::string& dir, const ReportOptions& o) {
+  const int idx = representative_run(st, dir);
+  if (idx < 0) return "<p>No finished run to show.</p>\n";
+  const StudyRun& r = st.runs[size_t(idx)];
+  const fs::path vdir = fs::path(dir) / "report" / "representative";
+  std::string vrel, sheet;
+  for (const fs::path& d : {fs::path(run_dir(dir, r)), vdir})
+    if (fs::exists(d / "video.mp4")) {
+      vrel = fs::relative(d / "video.mp4", dir).string();
+      sheet = (d / "contact_sheet.png").string();
+    }
+  if (vrel.empty() && o.video) {
+    if (o.progress) *o.progress << "report: rendering the representative run " << r.id << '\n';
+    if (render_run(st, r, vdir.string(), o.exe.empty() ? self_exe() : o.exe, o.progress) &&
+        fs::exists(vdir / "video.mp4")) {
+      vrel = "report/representative/video.mp4";
+      sheet = (vdir / "contact_sheet.png").string();
+    }
+  }
+  std::ostringstream h;
+  h << "<h2>Representative run</h2>\n<p><code>" << html_escape(r.id)
+    << "</code>: " << html_escape(run_values_text(st, r)) << " (forecaster "
+    << html_escape(r.forecaster) << ", safety " << html_escape(r.safety) << ", seed " << r.seed
+    << ")</p>\n<div class=row>";
+  if (!vrel.empty())
+    h << "<video controls loop muted width=640 src=\"" << html_escape(vrel) << "\"></video>\n";
+  else
+    h << "<p>No video: " << (o.video ? "rendering failed" : "rendering is off") << ".</p>";
+  if (!sheet.empty() && fs::exists(sheet))
+    h << "<img class=sheet alt=\"contact sheet\" src=\"data:image/png;base64,"
+      << base64(read_file_bytes(sheet)) << "\">";
+  h << "</div>\n";
+  return h.str();
+}
+
+// ---- the page ----
+
+std::string status_line(const Study& st, const std::string& dir) {
+  int done = 0, failed = 0;
+  for (const StudyRun& r : st.runs) {
+    if (run_finished(dir, r))
+      ++done;
+    else if (fs::exists(fs::path(run_dir(dir, r)) / "error.txt"))
+      ++failed;
+  }
+  std::ostringstream h;
+  h << done << " of " << st.runs.size() << " runs finished, " << failed << " failed, "
+    << (int(st.runs.size()) - done - failed) << " missing";
+  return h.str();
+}
+
+std::string figure_html(const PlotSpec& p, const std::string& svg_b64) {
+  std::ostringstream h;
+  h << "<h2>" << html_escape(p.title) << "</h2>\n";
+  if (p.series.empty()) {
+    h << "<p>No data for this figure in the study.</p>\n";
+    return h.str();
+  }
+  h << "<img alt=\"" << html_escape(p.name) << "\" src=\"data:image/svg+xml;base64," << svg_b64
+    << "\">\n<details><summary>table (mean and 95% t-interval over the runs of each cell; files "
+    << "report/" << html_escape(p.name) << ".svg, .csv)</summary>\n"
+    << plot_table_html(p) << "</details>\n";
+  return h.str();
+}
+
+const char* kStyle =
+    "<style>body{font-family:sans-serif;max-width:1400px;margin:1em auto;padding:0 1em;"
+    "color:#222}h2{margin-top:1.6em;font-size:1.15em}table{border-collapse:collapse;"
+    "font-size:0.85em}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
+    "td:first-child{text-align:left}.row{display:flex;gap:1em;flex-wrap:wrap;align-items:"
+    "flex-start}.sheet{max-width:640px}img{max-width:100%}code{background:#f3f3f3}</style>\n";
+
+}  // namespace
+
 std::string write_report(const ReportOptions& o) {
-  throw Error(o.dir + ": report: not yet");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Study st = load_study_plan(o.dir);
+  const fs::path rdir = fs::path(o.dir) / "report";
+  fs::create_directories(rdir);
+  if (!fs::exists(fs::path(o.dir) / "results.csv")) write_study_tables(st, o.dir);
+  const std::vector<Row> rows = read_results(st, o.dir);
+  std::ostringstream page;
+  page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Study "
+       << html_escape(st.name) << "</title>\n"
+       << kStyle << "</head><body>\n<h1>Study " << html_escape(st.name) << "</h1>\n<p>"
+       << status_line(st, o.dir) << ". Base scenario <code>" << html_escape(st.base)
+       << "</code>; swept fields: ";
+  for (size_t k = 0; k < st.fields.size(); ++k)
+    page << (k ? ", " : "") << "<code>" << html_escape(st.fields[k]) << "</code>";
+  if (st.fields.empty()) page << "none";
+  page << ". Occlusion level: <code>"
+       << html_escape(st.report.occlusion.empty() ? "(none swept)" : st.report.occlusion)
+       << "</code>. Every point is the mean over the runs of its cell (seeds and the swept "
+          "fields not shown in the figure); error bars and table intervals are 95% Student-t "
+          "intervals. Data: <a href=\"results.csv\">results.csv</a>, <a "
+          "href=\"runs.csv\">runs.csv</a>.</p>\n";
+  page << video_section(st, o.dir, o);
+  for (const PlotSpec& p : all_plots(st, rows)) {
+    std::string b64;
+    const std::string svg = (rdir / (p.name + ".svg")).string();
+    if (!p.series.empty()) {
+      gnuplot_svg(p, svg);
+      b64 = base64(read_file_bytes(svg));
+    }
+    write_file_atomically((rdir / (p.name + ".csv")).string(), plot_table_csv(p));
+    page << figure_html(p, b64);
+  }
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  page << "<p style=\"color:#888\">motron-sim report, " << number_text(sec) << " s.</p>\n"
+       << "</body></html>\n";
+  const std::string out = (fs::path(o.dir) / "report.html").string();
+  write_file_atomically(out, page.str());
+  return out;
 }
 
 }  // namespace motron::scenarios

@@ -211,6 +211,7 @@ Study load_study(const std::string& path) {
   f.require("base");
   f.string("base", &st.base);
   f.file_path("base", &st.base_path);
+  st.base_path = fs::absolute(st.base_path).lexically_normal().string();
 
   // Fixed overrides and the swept fields, with their lines for messages.
   std::vector<FieldLoc> locs;

@@ -23,8 +23,9 @@ std::string write_study(const std::string& name, const std::string& body) {
   // The copy lives elsewhere: make its relative paths absolute.
   const std::string ex = test::source_path("scenarios/examples/");
   for (const std::string rel : {"../../assets/", "../../models/"}) {
-    size_t p;
-    while ((p = text.find(rel)) != std::string::npos) text.replace(p, rel.size(), ex + rel);
+    for (size_t p = text.find(rel); p != std::string::npos;
+         p = text.find(rel, p + ex.size() + rel.size()))
+      text.replace(p, rel.size(), ex + rel);
   }
   std::ofstream(dir + "/base.yaml") << text;
   const std::string path = dir + "/study.yaml";

@@ -19,3 +19,5 @@ target_include_directories(test_scenario_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 motron_add_test(test_scenario_cli SOURCES test_scenario_cli.cc LIBS motron_scenarios)
 target_include_directories(test_scenario_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(test_scenario_cli motron-sim)
+motron_add_test(test_study_cli SOURCES test_study_cli.cc)
+add_dependencies(test_study_cli motron-sim)

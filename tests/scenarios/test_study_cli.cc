@@ -1,0 +1,188 @@
+// motron-sim study / merge / report as a user runs them: two shards merged give the unsharded
+// results.csv byte for byte; a study killed with SIGKILL mid-way and started again finishes with
+// the same results.csv; a failing run is recorded and does not stop the study; the report page.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "../test_util.h"
+
+namespace motron::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 2 occlusion rates x 2 forecasters x 2 seeds of a 2.2 s handover (the forecaster history is
+// 2 s); zero-velocity and the oracle need no checkpoint.
+std::string small_study(const std::string& dir, const std::string& seeds = "[1, 2]") {
+  const std::string path = dir + "/study.yaml";
+  std::ofstream(path) << "name: small\n"
+                      << "base: " << source_path("scenarios/examples/handover_walk.yaml") << "\n"
+                      << "overrides:\n  duration_ms: 2200\n"
+                      << "grid:\n"
+                      << "  occlusion.0.rate: [0.0, 0.4]\n"
+                      << "  forecaster.type: [zero-velocity, oracle]\n"
+                      << "seeds: " << seeds << "\n"
+                      << "report: {video: false}\n";
+  return path;
+}
+
+int finished_runs(const std::string& dir) {
+  int n = 0;
+  if (!fs::exists(dir + "/runs")) return 0;
+  for (const auto& e : fs::directory_iterator(dir + "/runs"))
+    n += fs::exists(e.path() / "results.csv") ? 1 : 0;
+  return n;
+}
+
+int lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+TEST(StudyCli, TwoShardsMergedEqualOneRun) {
+  MOTRON_REQUIRE_CLI();
+  const std::string d = scratch_dir("study_shards");
+  const std::string study = small_study(d);
+  CliRun all = run_cli("study " + study + " --out " + d + "/all --jobs 2 --no-report");
+  ASSERT_EQ(all.status, 0) << all.out;
+  EXPECT_EQ(finished_runs(d + "/all"), 8);
+  const std::string want = read_file(d + "/all/results.csv");
+  EXPECT_GT(lines(want), 8 * 50);
+
+  for (const char* s : {"1/2", "2/2"}) {
+    CliRun r = run_cli("study " + study + " --out " + d + "/shard" + std::string(1, s[0]) +
+                       " --shard " + s + " --jobs 1");
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  EXPECT_EQ(finished_runs(d + "/shard1"), 4);
+  EXPECT_EQ(finished_runs(d + "/shard2"), 4);
+  // Shard 1 holds the even runs.
+  EXPECT_TRUE(fs::exists(d + "/shard1/runs/r0000-0.0_zero-velocity_1/results.csv"));
+  EXPECT_TRUE(fs::exists(d + "/shard2/runs/r0001-0.0_zero-velocity_2/results.csv"));
+  EXPECT_NE(read_file(d + "/shard1/results.csv"), want);
+
+  CliRun m = run_cli("merge " + d + "/shard2 " + d + "/shard1 --out " + d + "/merged");
+  ASSERT_EQ(m.status, 0) << m.out;
+  EXPECT_EQ(read_file(d + "/merged/results.csv"), want);
+  EXPECT_EQ(finished_runs(d + "/merged"), 8);
+  EXPECT_EQ(read_file(d + "/merged/runs.csv"), read_file(d + "/all/runs.csv"));
+
+  // A different study is refused.
+  const std::string other_dir = scratch_dir("study_shards_other");
+  CliRun o = run_cli("study " + small_study(other_dir, "[1]") + " --out " + other_dir +
+                     "/out --no-report --list");
+  ASSERT_EQ(o.status, 0) << o.out;
+  o = run_cli("study " + small_study(other_dir, "[1]") + " --out " + d + "/all --no-report");
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_NE(o.out.find("holds a different study"), std::string::npos) << o.out;
+}
+
+TEST(StudyCli, SigkillMidStudyThenRerunGivesSameResults) {
+  MOTRON_REQUIRE_CLI();
+  const std::string d = scratch_dir("study_sigkill");
+  const std::string study = small_study(d);
+  CliRun ref = run_cli("study " + study + " --out " + d + "/ref --jobs 2 --no-report");
+  ASSERT_EQ(ref.status, 0) << ref.out;
+
+  const std::string out = d + "/killed", log = d + "/killed.log";
+  const std::string cli = cli_path();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stdout);
+    if (f) dup2(fileno(stdout), 2);
+    execl(cli.c_str(), cli.c_str(), "study", study.c_str(), "--out", out.c_str(), "--jobs", "2",
+          "--no-report", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (finished_runs(out) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << read_file(log);
+  const int before = finished_runs(out);
+  ASSERT_GE(before, 3);
+  ASSERT_LT(before, 8) << "the study finished before it could be killed";
+  // The workers died with the driver: nothing more finishes.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_EQ(finished_runs(out), before);
+
+  CliRun again = run_cli("study " + study + " --out " + out + " --jobs 2 --no-report");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_NE(again.out.find(std::to_string(before) + " already finished"), std::string::npos)
+      << again.out;
+  EXPECT_EQ(read_file(out + "/results.csv"), read_file(d + "/ref/results.csv"));
+}
+
+TEST(StudyCli, FailingRunIsRecordedAndTheStudyGoesOn) {
+  MOTRON_REQUIRE_CLI();
+  const std::string d = scratch_dir("study_failing");
+  const std::string not_a_checkpoint = source_path("README.md");
+  const std::string study = d + "/study.yaml";
+  std::ofstream(study) << "name: failing\n"
+                       << "base: " << source_path("scenarios/examples/handover_walk.yaml") << "\n"
+                       << "overrides: {duration_ms: 2200}\n"
+                       << "zip:\n"
+                       << "  - forecaster.type: [oracle, motron, zero-velocity]\n"
+                       << "    forecaster.checkpoint: [" << not_a_checkpoint << ", "
+                       << not_a_checkpoint << ", " << not_a_checkpoint << "]\n"
+                       << "report: {video: false}\n";
+  CliRun r = run_cli("study " + study + " --out " + d + "/out --jobs 2");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("1 failed"), std::string::npos) << r.out;
+  const std::string runs = read_file(d + "/out/runs.csv");
+  EXPECT_NE(runs.find("r0000-oracle_README,done,0,"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("r0001-motron_README,failed,2,"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("r0002-zero-velocity_README,done,0,"), std::string::npos) << runs;
+  const std::string err = read_file(d + "/out/runs/r0001-motron_README/error.txt");
+  EXPECT_NE(err.find("exit: 2"), std::string::npos) << err;
+  EXPECT_NE(err.find("error: motron-sim: error:"), std::string::npos) << err;
+  const std::string results = read_file(d + "/out/results.csv");
+  EXPECT_NE(results.find("\nr0000-oracle_README,oracle,"), std::string::npos);
+  EXPECT_NE(results.find("\nr0002-zero-velocity_README,zero-velocity,"), std::string::npos);
+  EXPECT_EQ(results.find("r0001"), std::string::npos);
+  // The report is written anyway (the failed run is counted).
+  EXPECT_NE(read_file(d + "/out/report.html").find("2 of 3 runs finished, 1 failed"),
+            std::string::npos);
+  // Again: the finished runs are kept, the failed one is retried (and fails again).
+  r = run_cli("study " + study + " --out " + d + "/out --jobs 2 --no-report");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("2 already finished, 1 to run"), std::string::npos) << r.out;
+}
+
+TEST(StudyCli, ReportPageHasInlinedPlotsAndTables) {
+  MOTRON_REQUIRE_CLI();
+  MOTRON_REQUIRE(std::system("gnuplot --version > /dev/null 2>&1") == 0,
+                 "gnuplot (apt-get install gnuplot-nox)");
+  const std::string d = scratch_dir("study_report");
+  CliRun r = run_cli("study " + small_study(d) + " --out " + d + "/out --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string page = read_file(d + "/out/report.html");
+  EXPECT_NE(page.find("8 of 8 runs finished"), std::string::npos);
+  EXPECT_NE(page.find("data:image/svg+xml;base64,"), std::string::npos);
+  EXPECT_NE(page.find("95% CI"), std::string::npos);
+  for (const char* f : {"mae_l2_vs_horizon", "joint_angle_error_rad_vs_horizon",
+                        "min_distance_m_per_forecaster", "protective_stops_per_forecaster"}) {
+    EXPECT_NE(read_file(d + "/out/report/" + f + ".svg").find("<svg"), std::string::npos) << f;
+    const std::string csv = read_file(d + "/out/report/" + f + ".csv");
+    EXPECT_EQ(csv.rfind("series,", 0), 0u) << f;
+    EXPECT_GT(lines(csv), 1) << f;
+  }
+  // The mae_l2 table: zero-velocity at 0.0 occlusion, two seeds per cell.
+  const std::string mae = read_file(d + "/out/report/mae_l2_vs_horizon.csv");
+  EXPECT_NE(mae.find("\"zero-velocity, occlusion.0.rate=0.0\",80,2,"), std::string::npos) << mae;
+}
+
+}  // namespace
+}  // namespace motron::test

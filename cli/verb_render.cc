@@ -28,8 +28,9 @@ namespace {
 render::OpacityMapping parse_opacity(const std::string& s) {
   if (s == "relative") return render::OpacityMapping::kRelativeToMax;
   if (s == "absolute") return render::OpacityMapping::kAbsolute;
+  if (s == "sqrt") return render::OpacityMapping::kSqrtRelativeToMax;
   if (s == "spec") return render::OpacityMapping::kSpecFigure;
-  throw Error("--opacity: unknown mapping '" + s + "' (expected relative, absolute or spec)");
+  throw Error("--opacity: unknown mapping '" + s + "' (expected relative, sqrt, absolute or spec)");
 }
 
 
@@ -179,7 +180,7 @@ void add_render_verb(CLI::App& app) {
                   "MJCF humanoid (default: humanoid_models/ if one matches the clip's skeleton, "
                   "else generated from it)");
   cmd->add_option("--opacity", a->opacity,
-                  "Mode opacity: relative (pi / max pi), absolute (pi) or spec (paper figures: "
+                  "Mode opacity: relative (pi / max pi), sqrt (sqrt(pi / max pi)), absolute (pi) or spec (paper figures: "
                   "min-max rescaled, floor 0.15); always capped below opaque");
   cmd->add_option("--samples", a->samples, "Sampled poses per horizon, drawn as dots");
   cmd->add_option("--seed", a->seed, "Seed for the sampled poses");

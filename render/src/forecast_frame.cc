@@ -15,6 +15,9 @@ double visible_opacity(double p, double p_min, double p_max, OpacityMapping mapp
     case OpacityMapping::kAbsolute:
       o = p;
       break;
+    case OpacityMapping::kSqrtRelativeToMax:
+      o = p_max > 0 ? std::sqrt(p / p_max) : 0;
+      break;
     case OpacityMapping::kSpecFigure:
       o = p_max > p_min ? (p - p_min) / (p_max - p_min) : 1.0;
       o = std::max(o, 0.15);

@@ -212,6 +212,11 @@ void ForecastRenderer::add_ghost(const Pose& pose, const std::array<float, 3>& r
     g.rgba[1] = rgb[1];
     g.rgba[2] = rgb[2];
     g.rgba[3] = alpha;
+    // Radii only (size[0] of spheres and capsules; the half-length is kept so joints still meet).
+    if (g.type == mjGEOM_SPHERE || g.type == mjGEOM_CAPSULE || g.type == mjGEOM_CYLINDER) {
+      g.size[0] *= float(opts_.ghost_radius_scale);
+      if (g.type == mjGEOM_SPHERE) g.size[1] = g.size[2] = g.size[0];
+    }
     g.texid = -1;
     g.emission = 0.25f;
     g.specular = 0.2f;
@@ -320,34 +325,50 @@ void ForecastRenderer::draw_overlay(const ForecastFrame* f, const mjData* state)
   }
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, left, right, &con_);
   if (!f) return;
-  // One line per horizon and mode, top right, in the mode's colour.
-  std::vector<std::pair<std::string, std::array<float, 3>>> lines;
-  for (const HorizonGhosts& h : f->horizons) {
-    for (size_t k = 0; k < h.modes.size(); ++k) {
-      char buf[96];
-      std::snprintf(buf, sizeof(buf), "+%.0f ms  mode %zu  p=%.2f", h.horizon_s * 1000, k + 1,
-                    h.modes[k].probability);
-      lines.emplace_back(buf, mode_colour(int(k)));
+  // The legend: one row at the bottom right, one small box per mode in the mode's colour with
+  // its probability, after a grey box naming the horizons. Mixture weights are the same at
+  // every horizon for Motron, so they are listed once; otherwise one row per horizon.
+  std::vector<std::vector<std::pair<std::string, std::array<float, 3>>>> rows;
+  auto same_weights = [&](const HorizonGhosts& a, const HorizonGhosts& b) {
+    if (a.modes.size() != b.modes.size()) return false;
+    for (size_t k = 0; k < a.modes.size(); ++k)
+      if (a.modes[k].probability != b.modes[k].probability) return false;
+    return true;
+  };
+  for (size_t i = 0; i < f->horizons.size();) {
+    size_t j = i + 1;
+    while (j < f->horizons.size() && same_weights(f->horizons[i], f->horizons[j])) ++j;
+    std::string head = "+";
+    for (size_t h = i; h < j; ++h) {
+      char b[24];
+      std::snprintf(b, sizeof b, "%s%.0f", h > i ? "/" : "", f->horizons[h].horizon_s * 1000);
+      head += b;
     }
+    head += " ms";
+    std::vector<std::pair<std::string, std::array<float, 3>>> row;
+    row.emplace_back(head, std::array<float, 3>{0.85f, 0.85f, 0.85f});
+    for (size_t k = 0; k < f->horizons[i].modes.size(); ++k) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.2f", f->horizons[i].modes[k].probability);
+      row.emplace_back(b, mode_colour(int(k)));
+    }
+    if (row.size() > 1) rows.push_back(std::move(row));
+    i = j;
   }
-  if (lines.empty()) return;
-  const int line_h = con_.charHeight + 6;
-  int width = 0;
-  for (const auto& l : lines) {
-    int w = 0;
-    for (char c : l.first) w += con_.charWidth[int(c) & 127];
-    width = std::max(width, w);
-  }
-  // mjr_label draws a filled rectangle with centred text, at pixel coordinates.
-  const int pad = 6, right_margin = 6, bottom_margin = 6;
-  width += 2 * pad;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    // Bottom right, so that it never collides with the top-left block whatever the label.
-    const mjrRect rect = {opts_.width - width - right_margin,
-                          bottom_margin + int(lines.size() - 1 - i) * line_h, width, line_h};
-    const auto& c = lines[i].second;
-    mjr_label(rect, mjFONT_NORMAL, lines[i].first.c_str(), 0.12f, 0.12f, 0.12f, 0.75f, c[0], c[1],
-              c[2], &con_);
+  const int line_h = con_.charHeight + 6, pad = 5, margin = 6;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    int x = opts_.width - margin;
+    const int y = margin + int(rows.size() - 1 - r) * (line_h + 2);
+    for (size_t c = rows[r].size(); c-- > 0;) {
+      int w = 2 * pad;
+      for (char ch : rows[r][c].first) w += con_.charWidth[int(ch) & 127];
+      x -= w;
+      const mjrRect rect = {x, y, w, line_h};
+      const auto& col = rows[r][c].second;
+      mjr_label(rect, mjFONT_NORMAL, rows[r][c].first.c_str(), 0.12f, 0.12f, 0.12f, 0.75f, col[0],
+                col[1], col[2], &con_);
+      x -= 2;
+    }
   }
 }
 

@@ -42,6 +42,7 @@ RunRenderer::RunRenderer(const Scenario& s, const Scene& scene, const Skeleton& 
   o.width = s.render.width - s.render.width % 2;
   o.height = s.render.height - s.render.height % 2;
   o.preset = render::parse_preset(s.render.preset);
+  o.opacity_mapping = render::OpacityMapping::kSqrtRelativeToMax;
   if (s.render.camera == "fixed") {
     o.camera.kind = render::CameraSpec::Kind::kFixed;
     o.camera.lookat = s.render.look_at;
@@ -97,9 +98,9 @@ void RunRenderer::frame(double t, int step, mjData* d, const Forecast* f, double
   }
   r.renderer->render(d, &ff, &r.img);
   r.video->write(r.img);
-  // A contact sheet of 12 frames spread over the run (every half second at 25 Hz).
-  if (step % std::max(1, int(std::lround(r.s.control_rate / 2))) == 0 && r.sheet.size() < 12)
-    r.sheet.push_back(r.img);
+  // A contact sheet of 12 frames spread evenly over the scenario's duration.
+  const int total = std::max(1, int(std::lround(r.s.duration_s * r.s.control_rate)));
+  if (step % std::max(1, total / 12) == 0 && r.sheet.size() < 12) r.sheet.push_back(r.img);
   ++r.frames;
 }
 

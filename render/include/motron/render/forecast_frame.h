@@ -49,6 +49,10 @@ struct ForecastFrame {
 enum class OpacityMapping {
   // opacity = cap * p / max_k p_k: proportional to the probability, the likeliest mode at `cap`.
   kRelativeToMax,
+  // opacity = cap * sqrt(p / max_k p_k): still ordered by probability, but a mode at a quarter
+  // of the likeliest one's weight shows at half its opacity instead of a quarter, so the second
+  // and third modes stay visible behind the first (the scenario videos use it).
+  kSqrtRelativeToMax,
   // opacity = cap * p: proportional to the probability on an absolute scale.
   kAbsolute,
   // The paper's figures (spec 5.6): p rescaled min -> 0, max -> 1, floored at 0.15, times cap.

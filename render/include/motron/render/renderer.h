@@ -57,6 +57,10 @@ struct RenderOptions {
   CameraSpec camera;
   OpacityMapping opacity_mapping = OpacityMapping::kRelativeToMax;
   double max_opacity = 0.8;          // opacity of the likeliest mode; kept <= 0.95 (never opaque)
+  // Ghost limbs are drawn this much thinner than the real human's, so that where a ghost
+  // overlaps the human (short horizons, models without root motion) the human's own surface
+  // still shows around it.
+  double ghost_radius_scale = 0.7;
   bool overlay = true;               // time, frame and mode probabilities as text
   bool add_floor_if_missing = true;  // a grey plane at z = 0 when the model has no plane
   bool add_light_if_missing = true;  // a shadow-casting light above when the model has none

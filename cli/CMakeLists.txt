@@ -1,13 +1,9 @@
-# YAML model/training configuration (yaml-cpp stays out of motron_forecasting); a library so
-# that tests can link it.
-add_library(motron_cli_config config_yaml.cc)
-target_include_directories(motron_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(motron_cli_config PUBLIC motron_forecasting PRIVATE yaml-cpp)
 
 # The training run behind `motron-sim train` (data loading needs motron_sim); a library so that
 # the resume and smoke tests can call it.
 add_library(motron_cli_train train_run.cc)
-target_link_libraries(motron_cli_train PUBLIC motron_cli_config motron_sim Threads::Threads)
+target_link_libraries(motron_cli_train PUBLIC motron_config motron_sim Threads::Threads)
+target_include_directories(motron_cli_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The motron-sim program: one verb per file, each registering its subcommand.
 add_executable(motron-sim

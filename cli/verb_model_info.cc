@@ -7,7 +7,7 @@
 #include <iostream>
 #include <string>
 
-#include "config_yaml.h"
+#include "motron/scenarios/config_yaml.h"
 #include "motron/model/checkpoint.h"
 #include "motron/model/config_fields.h"
 #include "motron/model/model_setup.h"

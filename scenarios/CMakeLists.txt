@@ -1,6 +1,12 @@
 # Scenario runs: a replayed human, a robot and its task in one MuJoCo scene, occlusion and
 # sensor models, the forecaster in the loop, a forecast-aware safety layer, per-run outputs.
 # Ties sim/, forecasting/ and render/ together; yaml-cpp for scenario files.
+# Strict YAML reading for every configuration file: training configs (config_yaml.h) and the
+# scenario and study files (yaml_fields.h). No MuJoCo: the CLI's train verb needs only this.
+add_library(motron_config src/yaml_fields.cc src/config_yaml.cc)
+target_include_directories(motron_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(motron_config PUBLIC motron_forecasting yaml-cpp)
+
 add_library(motron_scenarios
   src/observation.cc
   src/occlusion_dropout.cc
@@ -8,7 +14,6 @@ add_library(motron_scenarios
   src/occlusion_limbs.cc
   src/occlusion_line_of_sight.cc
   src/occlusion_rotation_noise.cc
-  src/yaml_fields.cc
   src/scenario_yaml.cc
   src/scene.cc
   src/geometry.cc
@@ -25,5 +30,5 @@ add_library(motron_scenarios
 )
 target_include_directories(motron_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_scenarios PUBLIC motron_sim motron_render motron_forecasting
-  mujoco::mujoco yaml-cpp PRIVATE tinyxml2::tinyxml2)
+  mujoco::mujoco motron_config PRIVATE tinyxml2::tinyxml2)
 target_compile_definitions(motron_scenarios PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

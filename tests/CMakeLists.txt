@@ -35,7 +35,7 @@ motron_add_test(test_training_checkpoint
 
 motron_add_test(test_training_config_yaml
   SOURCES training/test_config_yaml.cc
-  LIBS motron_cli_config)
+  LIBS motron_config)
 
 motron_add_test(test_training_batch
   SOURCES training/test_training_batch.cc

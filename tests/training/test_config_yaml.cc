@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "../test_util.h"
-#include "config_yaml.h"
+#include "motron/scenarios/config_yaml.h"
 #include "motron/error.h"
 
 namespace motron::cli {

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "../test_util.h"
-#include "config_yaml.h"
+#include "motron/scenarios/config_yaml.h"
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
 #include "motron/model/model_setup.h"

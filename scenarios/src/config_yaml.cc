@@ -1,4 +1,4 @@
-#include "config_yaml.h"
+#include "motron/scenarios/config_yaml.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,14 +9,13 @@
 
 #include "motron/error.h"
 #include "motron/model/config_fields.h"
+#include "motron/scenarios/yaml_fields.h"
 
-namespace motron::cli {
+namespace motron {
 
 namespace {
 
-long line_of(const YAML::Node& n) {
-  return n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
-}
+long line_of(const YAML::Node& n) { return scenarios::yaml_line(n); }
 
 const char* kind_name(ConfigField::Kind k) {
   switch (k) {
@@ -193,4 +192,4 @@ ConfigFile load_config_yaml(const std::string& path) {
   return parse_config_yaml(ss.str(), path);
 }
 
-}  // namespace motron::cli
+}  // namespace motron

@@ -1,15 +1,23 @@
 // motron-sim demo: the project's main job on shipped defaults. Runs a fixed sequence of stages on
 // the demo clips under assets/mocap: kinematic replay, then a rendered forecast video (the shipped
 // Motron model's probability-weighted modes over the clip) for every clip whose skeleton the
-// model was trained on. Later stages (the robot scenario) append to demo_stages().
+// model was trained on, then the default robot study (scenarios/examples/study_demo.yaml: the
+// handover at three occlusion levels, Motron / zero velocity / oracle, forecast-aware and ISO
+// safety, two seeds, on both cores) with its report page, OUT/report.html.
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <iostream>
+#include <thread>
 #include <vector>
 
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
+#include "motron/scenarios/report.h"
+#include "motron/scenarios/study.h"
+#include "motron/scenarios/study_driver.h"
 #include "motron/sim/mocap_import.h"
 #include "render_run.h"
 #include "replay_common.h"
@@ -68,8 +76,8 @@ void forecast_video_stage(const DemoContext& ctx) {
     const Clip clip = sim::import_clip(path);
     if (clip.skeleton.signature() != model.skeleton.signature()) {
       std::printf("skip %s: %d-joint skeleton, the model is for '%s' (%d joints)\n",
-                  fs::path(path).filename().c_str(), clip.num_joints(),
-                  model.skeleton.name.c_str(), model.skeleton.num_joints());
+                  fs::path(path).filename().c_str(), clip.num_joints(), model.skeleton.name.c_str(),
+                  model.skeleton.num_joints());
       continue;
     }
     RenderArgs a;
@@ -84,15 +92,39 @@ void forecast_video_stage(const DemoContext& ctx) {
   if (rendered == 0) throw Error("no demo clip matches the shipped model's skeleton");
 }
 
+void robot_study_stage(const DemoContext& ctx) {
+  const std::string file =
+      (fs::path(ctx.source_dir) / "scenarios" / "examples" / "study_demo.yaml").string();
+  const scenarios::Study st = scenarios::load_study(file);
+  scenarios::StudyOptions o;
+  o.out_dir = ctx.out_dir;
+  o.jobs = int(std::max(1u, std::min(2u, std::thread::hardware_concurrency())));
+  o.progress = &std::cerr;
+  o.tty = isatty(STDERR_FILENO);
+  const scenarios::StudyOutcome r = scenarios::run_study(st, o);
+  if (r.failed > 0)
+    throw Error(std::to_string(r.failed) + " demo runs failed: see " + ctx.out_dir + "/runs.csv");
+  scenarios::ReportOptions ro;
+  ro.dir = ctx.out_dir;
+  ro.progress = &std::cerr;
+  const std::string page = scenarios::write_report(ro);
+  std::printf("demo: %zu scenario runs in %.0f s; report: %s\n", st.runs.size(), r.wall_s,
+              fs::absolute(page).c_str());
+}
+
 std::vector<DemoStage> demo_stages() {
-  return {{"kinematic replay", replay_stage}, {"forecast video", forecast_video_stage}};
+  return {{"kinematic replay", replay_stage},
+          {"forecast video", forecast_video_stage},
+          {"robot study and report", robot_study_stage}};
 }
 
 }  // namespace
 
 void add_demo_verb(CLI::App& app) {
   CLI::App* cmd =
-      app.add_subcommand("demo", "Run the shipped demo: replay the clips under assets/mocap, then render the shipped forecaster's modes over them to MP4 and contact sheets");
+      app.add_subcommand("demo",
+                         "Run the shipped demo: replay the clips under assets/mocap, then render "
+                         "the shipped forecaster's modes over them to MP4 and contact sheets");
   auto mocap_dir = std::make_shared<std::string>();
   auto model = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>("out/demo");

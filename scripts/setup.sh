@@ -17,6 +17,7 @@ PACKAGES=(
   libcli11-dev             # command line
   libosmesa6-dev liblodepng-dev ffmpeg  # off-screen rendering, PNG and video
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
+  gnuplot-nox              # study report plots (motron-sim report)
 )
 
 SUDO=""

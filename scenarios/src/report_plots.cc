@@ -137,7 +137,7 @@ std::string bar_script(const PlotSpec& p) {
 
 void gnuplot_svg(const PlotSpec& p, const std::string& svg_path) {
   std::ostringstream gp;
-  gp << "set terminal svg size 760,460 noenhanced font 'sans,12' background rgb 'white'\n"
+  gp << "set terminal svg size 960,500 noenhanced font 'sans,12' background rgb 'white'\n"
      << "set output " << gp_quote(svg_path) << "\n"
      << "set title " << gp_quote(p.title) << "\nset xlabel " << gp_quote(p.xlabel)
      << "\nset ylabel " << gp_quote(p.ylabel) << "\n"
@@ -145,13 +145,13 @@ void gnuplot_svg(const PlotSpec& p, const std::string& svg_path) {
         "'NaN'\n";
   gp << (p.bars ? bar_script(p) : line_script(p));
   gp << "set output\n";
-  const std::string cmd = "gnuplot 2>" + svg_path + ".log";
+  const std::string cmd = "gnuplot 2>'" + svg_path + ".log'";
   FILE* pipe = popen(cmd.c_str(), "w");
   if (!pipe) throw Error("report: cannot start gnuplot (install gnuplot-nox)");
   const std::string script = gp.str();
   fwrite(script.data(), 1, script.size(), pipe);
   const int st = pclose(pipe);
-  std::ofstream(svg_path + ".gp") << script;
+  std::ofstream(svg_path.substr(0, svg_path.size() - 4) + ".gp") << script;
   if (st != 0) {
     const std::string log = read_file_bytes(svg_path + ".log");
     throw Error(

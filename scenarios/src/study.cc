@@ -203,6 +203,14 @@ std::string csv_cell(const std::string& s) {
 
 Study load_study(const std::string& path) {
   YAML::Node root = load_yaml_file(path);
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (k != "name" && k != "base" && k != "overrides" && k != "grid" && k != "zip" &&
+        k != "seeds" && k != "report")
+      throw Error(loc(path, yaml_line(it->first)) + ": " + k +
+                  " is not a known field (known here: base, grid, name, overrides, report, seeds, "
+                  "zip)");
+  }
   YamlFields f(root, path, "");
   Study st;
   st.path = path;

@@ -163,7 +163,6 @@ class Progress {
     if (!out_) return;
     if (tty_) {
       if (!ok) *out_ << "\r\033[K" << r.id << " FAILED: " << detail << '\n';
-      line(0);
       return;
     }
     char buf[64];
@@ -268,6 +267,7 @@ StudyOutcome run_study(const Study& study, const StudyOptions& opt) {
   StopSignals signals;
   std::map<pid_t, Worker> running;
   auto last_line = Clock::now() - std::chrono::seconds(1);
+  bool reaped = false;
   while (!todo.empty() || !running.empty()) {
     if (g_stop && !out.interrupted) {
       out.interrupted = true;
@@ -286,7 +286,11 @@ StudyOutcome run_study(const Study& study, const StudyOptions& opt) {
       w.pid = spawn_run(run_command(study, *r, exe, rdir), (fs::path(rdir) / "log.txt").string());
       running[w.pid] = w;
     }
-    bool reaped = false;
+    if (reaped || Clock::now() - last_line > std::chrono::milliseconds(500)) {
+      progress.line(int(running.size()));
+      last_line = Clock::now();
+    }
+    reaped = false;
     for (auto it = running.begin(); it != running.end();) {
       int status = 0;
       const pid_t p = waitpid(it->first, &status, WNOHANG);
@@ -320,10 +324,6 @@ StudyOutcome run_study(const Study& study, const StudyOptions& opt) {
     if (reaped)
       write_file_atomically((fs::path(opt.out_dir) / "runs.csv").string(),
                             runs_index_csv(study, opt.out_dir));
-    if (Clock::now() - last_line > std::chrono::milliseconds(500)) {
-      progress.line(int(running.size()));
-      last_line = Clock::now();
-    }
     if (!running.empty() && !reaped) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   progress.end();

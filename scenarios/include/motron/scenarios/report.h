@@ -1,6 +1,7 @@
 // The study report (docs/studies.md): DIR/report.html, one self-contained page (plots inlined as
 // SVG, the representative run's contact sheet inlined, its video linked beside it), with
-// DIR/report/ holding every plot as its own SVG file and every table as CSV.
+// DIR/report/ holding every plot as its own SVG file (with the gnuplot script that drew it, .gp)
+// and every table as CSV.
 //
 // Figures: forecast error (mae_l2, joint_angle_error_rad) against horizon per occlusion level and
 // forecaster; predicted rotation std of occluded against visible joints; NLL per occlusion level;

@@ -45,4 +45,15 @@ plot 'docs/training_curve_h36m.csv' every ::1 using 1:2 with lines lc rgb '#9ab'
      '' every ::1 using 1:(\$3 == 0 ? NaN : \$3) with linespoints lw 2 lc rgb '#d40' title 'validation loss (S6)'
 GP
 fi
+{
+  echo
+  echo "## Imperfect data: the left leg occluded over the whole history"
+  echo
+  echo "The paper's experiment in the closed loop (\`bash scripts/imperfect_data.sh\`): every joint of the left leg"
+  echo "occluded for the whole run (identity input), against the same run with nothing occluded; the"
+  echo "robot parked away, the safety layer off. Rotation std predicted by the mixture and geodesic joint"
+  echo "angle error (rad), averaged over the run's unpadded queries."
+  echo
+  bash scripts/imperfect_data.sh "$OUT/imperfect_data"
+} >> docs/RESULTS.md
 echo "wrote docs/RESULTS.md"

@@ -2,6 +2,7 @@
 // the line, plan round trip, shards.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -174,3 +175,36 @@ TEST(Study, CsvCells) {
 
 }  // namespace
 }  // namespace motron::scenarios
+
+// The report's statistics: 95% Student-t intervals.
+#include "../../scenarios/src/report_internal.h"
+
+namespace motron::scenarios::report {
+namespace {
+
+TEST(StudyReport, StudentTInterval) {
+  const Cell c = summarize({1.0, 2.0, 3.0, NAN});
+  EXPECT_EQ(c.n, 3);
+  EXPECT_DOUBLE_EQ(c.mean, 2.0);
+  EXPECT_NEAR(c.hi - c.mean, 4.303 / std::sqrt(3.0), 1e-9);  // s = 1, t(0.975, 2) = 4.303
+  EXPECT_NEAR(c.mean - c.lo, c.hi - c.mean, 1e-12);
+  const Cell one = summarize({5.0});
+  EXPECT_EQ(one.n, 1);
+  EXPECT_EQ(one.lo, 5.0);
+  EXPECT_EQ(one.hi, 5.0);
+  EXPECT_EQ(summarize({}).n, 0);
+  EXPECT_NEAR(t_quantile_975(30), 2.042, 1e-9);
+  EXPECT_NEAR(t_quantile_975(60), 2.000, 0.002);
+  EXPECT_NEAR(t_quantile_975(1000), 1.962, 0.002);
+}
+
+TEST(StudyReport, Base64) {
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+}
+
+}  // namespace
+}  // namespace motron::scenarios::report

@@ -125,6 +125,38 @@ TEST(StudyCli, SigkillMidStudyThenRerunGivesSameResults) {
   EXPECT_EQ(read_file(out + "/results.csv"), read_file(d + "/ref/results.csv"));
 }
 
+TEST(StudyCli, CtrlCStopsWithoutFailingRunsAndRerunFinishes) {
+  MOTRON_REQUIRE_CLI();
+  const std::string d = scratch_dir("study_sigint");
+  const std::string study = small_study(d), out = d + "/out", log = d + "/out.log";
+  const std::string cli = cli_path();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stdout);
+    if (f) dup2(fileno(stdout), 2);
+    execl(cli.c_str(), cli.c_str(), "study", study.c_str(), "--out", out.c_str(), "--jobs", "2",
+          "--no-report", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (finished_runs(out) < 1 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string text = read_file(log);
+  if (finished_runs(out) < 8) {
+    ASSERT_TRUE(WIFEXITED(status)) << text;
+    EXPECT_EQ(WEXITSTATUS(status), 130) << text;
+    EXPECT_NE(text.find("study interrupted"), std::string::npos) << text;
+  }
+  EXPECT_EQ(read_file(out + "/runs.csv").find(",failed,"), std::string::npos);
+  CliRun again = run_cli("study " + study + " --out " + out + " --jobs 2 --no-report");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_EQ(finished_runs(out), 8);
+}
+
 TEST(StudyCli, FailingRunIsRecordedAndTheStudyGoesOn) {
   MOTRON_REQUIRE_CLI();
   const std::string d = scratch_dir("study_failing");

@@ -1,5 +1,7 @@
 #include "motron/scenarios/report.h"
 
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -285,6 +287,7 @@ bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
   const std::string log_path = out_dir + "/log.txt";
   const pid_t pid = fork();
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // dies with the report, like the study's workers
     FILE* f = std::freopen(log_path.c_str(), "w", stdout);
     if (f) dup2(fileno(stdout), 2);
     execv(argv[0], argv.data());

@@ -34,6 +34,7 @@ struct DemoContext {
   std::vector<std::string> clip_paths;  // sorted
   std::string model_path;               // shipped forecaster
   std::string out_dir;                  // videos and contact sheets
+  std::string study;  // the robot study (default scenarios/examples/study_demo.yaml)
 };
 
 struct DemoStage {
@@ -94,7 +95,9 @@ void forecast_video_stage(const DemoContext& ctx) {
 
 void robot_study_stage(const DemoContext& ctx) {
   const std::string file =
-      (fs::path(ctx.source_dir) / "scenarios" / "examples" / "study_demo.yaml").string();
+      ctx.study.empty()
+          ? (fs::path(ctx.source_dir) / "scenarios" / "examples" / "study_demo.yaml").string()
+          : ctx.study;
   const scenarios::Study st = scenarios::load_study(file);
   scenarios::StudyOptions o;
   o.out_dir = ctx.out_dir;
@@ -107,6 +110,7 @@ void robot_study_stage(const DemoContext& ctx) {
   scenarios::ReportOptions ro;
   ro.dir = ctx.out_dir;
   ro.progress = &std::cerr;
+  ro.video = st.report.video;
   const std::string page = scenarios::write_report(ro);
   std::printf("demo: %zu scenario runs in %.0f s; report: %s\n", st.runs.size(), r.wall_s,
               fs::absolute(page).c_str());
@@ -131,10 +135,15 @@ void add_demo_verb(CLI::App& app) {
   cmd->add_option("--mocap-dir", *mocap_dir, "Folder of demo clips (default: assets/mocap)");
   cmd->add_option("--model", *model,
                   "Forecaster checkpoint (default: models/motron_sim_bandai.ckpt, shipped)");
-  cmd->add_option("--out", *out, "Folder for the forecast videos and contact sheets")
+  cmd->add_option("--out", *out, "Folder for the forecast videos, the study and report.html")
       ->capture_default_str();
-  cmd->callback([mocap_dir, model, out] {
+  auto study = std::make_shared<std::string>();
+  cmd->add_option("--study", *study,
+                  "Robot study to run (default: scenarios/examples/study_demo.yaml)")
+      ->check(CLI::ExistingFile);
+  cmd->callback([mocap_dir, model, out, study] {
     DemoContext ctx;
+    ctx.study = *study;
     ctx.source_dir = source_dir();
     ctx.model_path = model->empty()
                          ? (fs::path(ctx.source_dir) / "models" / "motron_sim_bandai.ckpt").string()

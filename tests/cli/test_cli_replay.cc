@@ -67,8 +67,14 @@ TEST(CliDemo, ReplaysEveryShippedClipAndRendersTheForecast) {
   MOTRON_REQUIRE_CLI();
   MOTRON_REQUIRE(!render::find_ffmpeg().empty(), "ffmpeg (the demo writes an MP4)");
   const std::string out = scratch_dir("cli_demo");
-  const CliRun r = run_cli("demo --out " + out);
+  // A two-run study instead of the default 36 runs (the same code path, minutes less under the
+  // sanitizers).
+  const CliRun r =
+      run_cli("demo --out " + out + " --study " + source_path("tests/data/study_tiny.yaml"));
   ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("demo: 2 scenario runs"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out + "/report.html")) << r.out;
+  EXPECT_NE(read_file(out + "/results.csv").find(",oracle,1,mae_l2,80,all,"), std::string::npos);
   // The forecast stage renders the clip the shipped model was trained for (the set-2 walk) and
   // skips the two 26-joint set-1 clips.
   EXPECT_NE(r.out.find("forecast video (3 clips)"), std::string::npos) << r.out;

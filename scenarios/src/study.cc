@@ -416,10 +416,12 @@ Shard parse_shard(const std::string& text) {
     const size_t slash = text.find('/');
     char* end = nullptr;
     if (slash == std::string::npos) throw Error("--shard " + text + ": expected I/N or slurm");
-    s.index = int(std::strtol(text.substr(0, slash).c_str(), &end, 10));
-    if (*end) throw Error("--shard " + text + ": expected I/N or slurm");
-    s.count = int(std::strtol(text.substr(slash + 1).c_str(), &end, 10));
-    if (*end) throw Error("--shard " + text + ": expected I/N or slurm");
+    // Named strings: strtol's end pointer must point into storage that is still alive.
+    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+    s.index = int(std::strtol(a.c_str(), &end, 10));
+    if (a.empty() || *end) throw Error("--shard " + text + ": expected I/N or slurm");
+    s.count = int(std::strtol(b.c_str(), &end, 10));
+    if (b.empty() || *end) throw Error("--shard " + text + ": expected I/N or slurm");
   }
   if (s.count < 1 || s.index < 1 || s.index > s.count)
     throw Error("--shard " + text + ": need 1 <= I <= N (got " + std::to_string(s.index) + "/" +

@@ -56,7 +56,8 @@ struct Results {
 };
 
 bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), 4 * a.size()) == 0;
+  // Empty vectors (no position branch) may hold null data, which memcmp must not be given.
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), 4 * a.size()) == 0);
 }
 
 // Forward, loss, backward and one inference forecast, with every caller array placed `offset`

@@ -27,7 +27,7 @@ void add_run_verb(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
       "run",
-      "Run a closed-loop scenario headless: results.csv, summary.json, masks.csv, "
+      "Run a closed-loop scenario headless: results.csv, summary.json, masks.csv, trace.csv, "
       "timings.csv (and a video with --render)");
   cmd->add_option("scenario", a->scenario, "Scenario file (scenarios/examples/*.yaml)")->required();
   cmd->add_option("--out", a->out, "Output folder")->required();

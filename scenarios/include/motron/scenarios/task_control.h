@@ -8,8 +8,8 @@
 //   squares, lambda = 0.05); per-joint velocity limits scale qdot down uniformly; the joint
 //   targets of the position servos integrate s * qdot. Success: the tool stays within
 //   tolerance_m of the TRUE hand for hold_s.
-// crossing: the planar base drives straight from start to goal at cruise_speed (slowing within
-//   0.5 m of the goal), velocity actuators in world axes. Success: within goal_tolerance_m.
+// crossing: the planar base drives straight from start to goal at cruise_speed (slowing to
+//   2 m/s per metre left, i.e. within cruise_speed / 2 + 0.02 m of the goal), velocity actuators in world axes. Success: within goal_tolerance_m.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -38,7 +38,8 @@ class TaskController {
   // The robot at the pose its nominal command reaches in tau seconds, into scratch (then
   // mj_kinematics).
   virtual void planned_pose(double tau, mjData* scratch) const = 0;
-  // Nominal speed of the robot's fastest point (m/s), for the ISO rule.
+  // Nominal speed used by the ISO rule (m/s): the tool site's commanded speed for the arm, the
+  // base's commanded speed for the mobile base.
   virtual double nominal_speed() const = 0;
   // True once the task is done; `truth` is the true target (handover: the true hand).
   virtual bool update_success(double t, double dt, const Vec3d& truth, const mjData* d) = 0;

@@ -9,7 +9,7 @@ namespace motron::cli {
 
 struct RenderArgs {
   std::string clip, checkpoint, out, video, humanoid, preset = "fast", camera = "tracking";
-  std::string opacity = "relative";
+  std::string opacity = "sqrt";  // the second and third modes stay visible behind the first
   bool baseline = false, no_png = false;
   std::vector<double> horizons_ms = {500, 1000};
   int width = 640, height = 480, samples = 0, sheet_frames = 12;

@@ -96,11 +96,28 @@ std::string line_script(const PlotSpec& p) {
     for (size_t c = 0; c < cats.size(); ++c) gp << (c ? ", " : "") << gp_quote(cats[c]) << ' ' << c;
     gp << ")\n";
   }
+  // Colour by the label's first part (the forecaster), dash and point type by the rest (the
+  // occlusion level): gnuplot's default colour cycle repeats after 8 series, which made two of
+  // nine series look alike.
+  static const char* kColours[] = {"#1f6fe0", "#e07b00", "#1a9e3a", "#9b3fd9",
+                                   "#00a5b0", "#c9a400", "#d62728", "#555555"};
+  std::vector<std::string> heads, tails;
+  auto index_of = [](std::vector<std::string>& v, const std::string& x) {
+    for (size_t i = 0; i < v.size(); ++i)
+      if (v[i] == x) return i;
+    v.push_back(x);
+    return v.size() - 1;
+  };
   gp << "plot ";
-  for (size_t i = 0; i < p.series.size(); ++i)
-    gp << (i ? ", " : "") << "$d" << i
-       << " using 1:2:3:4 with yerrorlines lw 1.5 pt 7 ps 0.6 title "
-       << gp_quote(p.series[i].label);
+  for (size_t i = 0; i < p.series.size(); ++i) {
+    const std::string& label = p.series[i].label;
+    const size_t comma = label.find(", ");
+    const size_t c = index_of(heads, label.substr(0, comma));
+    const size_t t = index_of(tails, comma == std::string::npos ? "" : label.substr(comma + 2));
+    gp << (i ? ", " : "") << "$d" << i << " using 1:2:3:4 with yerrorlines lw 1.5 lc rgb '"
+       << kColours[c % 8] << "' dt " << (t % 5 + 1) << " pt " << (t % 6 + 5) << " ps 0.7 title "
+       << gp_quote(label);
+  }
   gp << '\n';
   return gp.str();
 }

@@ -15,6 +15,11 @@ namespace motron::cli {
 
 namespace fs = std::filesystem;
 
+// Optimiser steps of linear warm-up after --init-from when neither the config nor --warmup sets
+// one: AMSGrad's first steps divide by second moments estimated from one or two batches, which
+// are steps of about the full learning rate in every parameter, enough to undo a trained model.
+constexpr long kInitFromWarmup = 250;
+
 namespace {
 
 std::string duration_text(double s) {
@@ -26,6 +31,11 @@ std::string duration_text(double s) {
   else
     std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
   return b;
+}
+
+// The iteration a checkpoint was taken at; -1 if it does not say (an old export).
+long checkpoint_iteration(const Checkpoint& c) {
+  return c.has_training_state ? static_cast<long>(c.training.iteration) : -1;
 }
 
 std::string number(double v, const char* fmt = "%.4f") {
@@ -47,6 +57,20 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   if (o.iterations >= 0) cfg.train.iterations = o.iterations;
   if (!o.out_dir.empty()) cfg.train.out_dir = o.out_dir;
   if (o.threads > 0) cfg.train.threads = o.threads;
+  if (!o.resume.empty() && !o.init_from.empty())
+    throw Error(
+        "--resume and --init-from exclude each other (resume continues a training state, "
+        "init-from starts a new optimiser from a model's weights)");
+  // The checkpoint is read first: a resumed run keeps the warm-up it was started with.
+  Checkpoint start;
+  const std::string start_path = !o.resume.empty() ? o.resume : o.init_from;
+  if (!start_path.empty()) start = load_checkpoint(start_path);
+  if (o.warmup >= 0)
+    cfg.train.lr_warmup = o.warmup;
+  else if (!o.init_from.empty() && cfg.train.lr_warmup == 0)
+    cfg.train.lr_warmup = kInitFromWarmup;
+  else if (!o.resume.empty() && start.has_training_state)
+    cfg.train.lr_warmup = start.train.lr_warmup;
   if (cfg.train.train_data.empty())
     throw file_error(o.config_path, 0, "train.train_data is empty: nothing to train on");
   std::ostream* log = o.log;
@@ -54,7 +78,8 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   const Skeleton skeleton = config_skeleton(cfg);
   sim::DataReport tr, vr;
   const SequenceSet train = sim::load_training_sequences(
-      cfg.train.train_data, skeleton, cfg.model.fps, cfg.train.mirror, cfg.train.threads, &tr);
+      cfg.train.train_data, skeleton, cfg.model.fps, cfg.train.mirror, cfg.train.threads, &tr,
+      /*exclude=*/cfg.train.val_data);
   SequenceSet val;
   if (!cfg.train.val_data.empty())
     val = sim::load_training_sequences(cfg.train.val_data, skeleton, cfg.model.fps, false,
@@ -64,18 +89,27 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   TrainRunResult res;
   res.num_windows = trainer.num_windows();
   if (log)
-    *log << "train: " << tr.files << " files -> " << tr.sequences << " sequences, " << tr.frames
-         << " frames, " << trainer.num_windows() << " windows of "
-         << cfg.model.history + cfg.model.horizon << " frames; val: " << vr.files << " files, "
-         << trainer.num_validation_batches() << " batches; " << trainer.model().layout.total
-         << " parameters; " << cfg.train.threads << " threads" << std::endl;
+    *log << "train: " << tr.files << " files"
+         << (tr.excluded ? " (" + std::to_string(tr.excluded) + " held out for validation)" : "")
+         << " -> " << tr.sequences << " sequences, " << tr.frames << " frames, "
+         << trainer.num_windows() << " windows of " << cfg.model.history + cfg.model.horizon
+         << " frames; val: " << vr.files << " files, " << trainer.num_validation_batches()
+         << " batches; " << trainer.model().layout.total << " parameters; " << cfg.train.threads
+         << " threads" << std::endl;
 
   if (!o.resume.empty()) {
-    const Checkpoint ck = load_checkpoint(o.resume);
-    trainer.restore(ck, o.resume);
+    trainer.restore(start, o.resume);
     if (log)
       *log << "resumed " << o.resume << " at iteration " << trainer.iteration()
-           << (ck.has_training_state ? "" : " (weights only: fresh optimiser and data order)")
+           << (start.has_training_state ? "" : " (weights only: fresh optimiser and data order)")
+           << std::endl;
+  } else if (!o.init_from.empty()) {
+    const long it = o.init_iteration >= 0 ? o.init_iteration : checkpoint_iteration(start);
+    trainer.init_from(start, o.init_from, it);
+    if (log)
+      *log << "initialised from " << o.init_from << "'s weights at iteration "
+           << trainer.iteration() << (it < 0 ? " (the file does not record its iteration)" : "")
+           << "; fresh optimiser, learning-rate warm-up over " << cfg.train.lr_warmup << " steps"
            << std::endl;
   }
   res.start_iteration = trainer.iteration();
@@ -122,10 +156,10 @@ TrainRunResult run_training(const TrainRunOptions& o) {
       const double left = rate > 0 ? (target - it) * cfg.train.batch_size / rate : NAN;
       char line[256];
       std::snprintf(line, sizeof line,
-                    "iter %ld/%ld  loss %s  val %s  T' %d  |g| %s  %s samples/s  left %s", it,
-                    target, number(r.loss).c_str(), number(last_val).c_str(), r.horizon,
-                    number(r.grad_norm, "%.3g").c_str(), number(rate, "%.1f").c_str(),
-                    duration_text(left).c_str());
+                    "iter %ld/%ld  loss %s  val %s  T' %d  |g| %s  lr %s  %s samples/s  left %s",
+                    it, target, number(r.loss).c_str(), number(last_val).c_str(), r.horizon,
+                    number(r.grad_norm, "%.3g").c_str(), number(r.learning_rate, "%.3g").c_str(),
+                    number(rate, "%.1f").c_str(), duration_text(left).c_str());
       *log << line << std::endl;
       t_window = Clock::now();
       window_iters = 0;

@@ -16,7 +16,12 @@ namespace motron::cli {
 
 struct TrainRunOptions {
   std::string config_path;
-  std::string resume;    // checkpoint to continue from ("" = fresh start)
+  std::string resume;  // checkpoint to continue from ("" = fresh start)
+  // Weights to start from with a fresh optimiser, continuing their iteration count
+  // (Trainer::init_from); excludes `resume`.
+  std::string init_from;
+  long init_iteration = -1;  // iteration to continue from with init_from; -1 = the checkpoint's
+  long warmup = -1;          // train.lr_warmup override; -1 = config (init_from: 250 if 0)
   long iterations = -1;  // stop after this iteration (total, resumed ones included); -1 = config
   std::string out_dir;   // "" = train.out_dir of the config
   int threads = -1;      // -1 = train.threads of the config
@@ -25,7 +30,7 @@ struct TrainRunOptions {
 };
 
 struct TrainRunResult {
-  long start_iteration = 0;  // 0, or the iteration of the resumed checkpoint
+  long start_iteration = 0;  // 0, or the iteration of the resumed / initial checkpoint
   long end_iteration = 0;
   std::vector<double> losses;  // L of every iteration run
   std::vector<double> val_losses;

@@ -1,4 +1,5 @@
-// motron-sim train CONFIG.yaml [--resume CKPT] [--iterations N] [--out DIR] [--threads N]
+// motron-sim train CONFIG.yaml [--resume CKPT | --init-from CKPT] [--iterations N] [--out DIR]
+//                 [--threads N] [--warmup N]
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -32,7 +33,21 @@ void add_train_verb(CLI::App& app) {
   cmd->add_option("config", opt->config_path, "Configuration file (configs/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--resume", opt->resume, "Checkpoint to continue from")->check(CLI::ExistingFile);
+  cmd->add_option("--resume", opt->resume, "Training checkpoint to continue from (bit-identical)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--init-from", opt->init_from,
+                  "Start from a model's weights (an export or a training checkpoint) with a fresh "
+                  "optimiser, continuing its iteration count and schedule, with a learning-rate "
+                  "warm-up (--warmup)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--resume");
+  cmd->add_option("--init-iteration", opt->init_iteration,
+                  "With --init-from: the iteration to continue from (default: the checkpoint's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--warmup", opt->warmup,
+                  "Linear learning-rate warm-up over N optimiser steps (default train.lr_warmup; "
+                  "250 with --init-from when that is 0)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--iterations", opt->iterations,
                   "Stop after this iteration (total, counting resumed ones); default "
                   "train.iterations")

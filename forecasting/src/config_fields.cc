@@ -32,6 +32,11 @@ std::vector<ConfigField> train_config_fields(TrainConfig& c) {
       {"batch_size", F::kInt, &c.batch_size, false, "B"},
       {"iterations", F::kLong, &c.iterations, false, "training iterations"},
       {"learning_rate", F::kDouble, &c.learning_rate, false, "AdamW lr"},
+      {"lr_warmup", F::kLong, &c.lr_warmup, false,
+       "linear warm-up over the first N optimiser steps (0 = none)"},
+      {"lr_decay_start", F::kLong, &c.lr_decay_start, false,
+       "iteration from which the rate halves every lr_half_life iterations (-1 = never)"},
+      {"lr_half_life", F::kLong, &c.lr_half_life, false, "iterations per halving of the rate"},
       {"beta1", F::kDouble, &c.beta1, false, "AdamW beta1"},
       {"beta2", F::kDouble, &c.beta2, false, "AdamW beta2"},
       {"eps", F::kDouble, &c.eps, false, "AdamW eps"},
@@ -107,6 +112,9 @@ std::vector<ConfigProblem> check_config(const ModelConfig& m, const TrainConfig&
   if (t.batch_size < 1) train("batch_size", "must be >= 1");
   if (t.iterations < 0) train("iterations", "must be >= 0");
   if (!(t.learning_rate >= 0)) train("learning_rate", "must be >= 0");
+  if (t.lr_warmup < 0) train("lr_warmup", "must be >= 0");
+  if (t.lr_decay_start < -1) train("lr_decay_start", "must be >= 0, or -1 for no decay");
+  if (t.lr_half_life < 1) train("lr_half_life", "must be >= 1");
   if (!(t.beta1 >= 0 && t.beta1 < 1)) train("beta1", "must be in [0, 1)");
   if (!(t.beta2 >= 0 && t.beta2 < 1)) train("beta2", "must be in [0, 1)");
   if (!(t.eps > 0)) train("eps", "must be > 0");

@@ -139,6 +139,16 @@ double Trainer::run_batch(const TrainingBatch& batch, bool with_grad) {
   return loss;
 }
 
+double scheduled_learning_rate(const TrainConfig& c, int64_t iteration, int64_t optimizer_step) {
+  double lr = c.learning_rate;
+  if (c.lr_warmup > 0 && optimizer_step < c.lr_warmup)
+    lr *= static_cast<double>(optimizer_step + 1) / static_cast<double>(c.lr_warmup);
+  if (c.lr_decay_start >= 0 && iteration > c.lr_decay_start)
+    lr *= std::exp2(-static_cast<double>(iteration - c.lr_decay_start) /
+                    static_cast<double>(c.lr_half_life));
+  return lr;
+}
+
 StepResult Trainer::step() {
   sampler_->next_batch(iteration_, &batch_);
   return step_on(batch_);
@@ -152,6 +162,8 @@ StepResult Trainer::step_on(const TrainingBatch& batch) {
   const float scale = static_cast<float>(tcfg_.loss_scale);
   for (float& g : grad_) g *= scale;
   r.grad_norm = clip_global_norm(grad_.data(), grad_.size(), tcfg_.clip_norm);
+  r.learning_rate = scheduled_learning_rate(tcfg_, iteration_, opt_.state().step);
+  opt_.set_learning_rate(r.learning_rate);
   opt_.step(model_.params.data(), grad_.data());
   ++iteration_;
   return r;
@@ -199,6 +211,15 @@ Checkpoint Trainer::make_checkpoint(bool with_training_state) const {
     t.elapsed_seconds = elapsed_;
   }
   return c;
+}
+
+void Trainer::init_from(const Checkpoint& c, const std::string& path, int64_t iteration) {
+  Checkpoint weights_only = c;
+  weights_only.has_training_state = false;
+  restore(weights_only, path);
+  iteration_ = std::max<int64_t>(0, iteration);
+  best_val_ = std::numeric_limits<double>::quiet_NaN();
+  best_iteration_ = -1;
 }
 
 void Trainer::restore(const Checkpoint& c, const std::string& path) {

@@ -100,8 +100,39 @@ std::vector<TrainingSequence> file_sequences(const std::string& path, const Skel
 
 }  // namespace
 
-std::vector<std::string> list_clip_files(const std::vector<std::string>& paths) {
+namespace {
+
+std::string canonical_text(const std::string& p) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(p, ec);
+  return ec ? fs::path(p).lexically_normal().string() : c.string();
+}
+
+// True if `file` (canonical) is one of `excluded` or lies in one of its folders.
+bool is_excluded(const std::string& file, const std::vector<std::string>& excluded) {
+  for (const std::string& e : excluded) {
+    if (file == e) return true;
+    if (file.size() > e.size() && file.compare(0, e.size(), e) == 0 && file[e.size()] == '/')
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<std::string> list_clip_files(const std::vector<std::string>& paths,
+                                         const std::vector<std::string>& exclude, int* excluded) {
+  std::vector<std::string> canon_exclude;
+  for (const std::string& e : exclude) canon_exclude.push_back(canonical_text(e));
+  if (excluded) *excluded = 0;
   std::vector<std::string> out;
+  auto take = [&](const std::string& f) {
+    if (!canon_exclude.empty() && is_excluded(canonical_text(f), canon_exclude)) {
+      if (excluded) ++*excluded;
+      return;
+    }
+    out.push_back(f);
+  };
   for (const std::string& p : paths) {
     std::error_code ec;
     if (fs::is_directory(p, ec)) {
@@ -110,9 +141,9 @@ std::vector<std::string> list_clip_files(const std::vector<std::string>& paths) 
         if (e.is_regular_file() && is_clip_file_name(e.path().filename().string()))
           found.push_back(e.path().string());
       std::sort(found.begin(), found.end());
-      out.insert(out.end(), found.begin(), found.end());
+      for (const std::string& f : found) take(f);
     } else if (fs::is_regular_file(p, ec)) {
-      out.push_back(p);
+      take(p);
     } else {
       throw file_error(p, 0, "training data path does not exist");
     }
@@ -136,8 +167,10 @@ Skeleton resolve_model_skeleton(const ModelConfig& model, const TrainConfig& tra
 }
 
 SequenceSet load_training_sequences(const std::vector<std::string>& paths, const Skeleton& skeleton,
-                                    double fps, bool mirror, int threads, DataReport* report) {
-  const std::vector<std::string> files = list_clip_files(paths);
+                                    double fps, bool mirror, int threads, DataReport* report,
+                                    const std::vector<std::string>& exclude) {
+  int excluded = 0;
+  const std::vector<std::string> files = list_clip_files(paths, exclude, &excluded);
   std::vector<std::vector<TrainingSequence>> per_file(files.size());
   std::vector<std::exception_ptr> errors(files.size());
   std::atomic<size_t> next{0};
@@ -167,6 +200,7 @@ SequenceSet load_training_sequences(const std::vector<std::string>& paths, const
     report->files = static_cast<int>(files.size());
     report->sequences = static_cast<int>(set.sequences.size());
     report->frames = set.total_frames();
+    report->excluded = excluded;
   }
   return set;
 }

@@ -44,6 +44,8 @@ class AdamW {
 
   size_t num_params() const { return state_.m.size(); }
   const AdamWOptions& options() const { return options_; }
+  // The rate of the next steps (a schedule sets it before every step).
+  void set_learning_rate(double lr) { options_.learning_rate = lr; }
   AdamWState& state() { return state_; }
   const AdamWState& state() const { return state_; }
   // Replaces the state (from a checkpoint); throws motron::Error if the sizes do not match.

@@ -1,5 +1,6 @@
 // Configuration of a Motron model (spec sections 3, 6, 12, 13.9). Plain data, no parsing here:
-// YAML files are read by scenarios/config_yaml.h (motron_config) (yaml-cpp stays out of the embeddable core).
+// YAML files are read by scenarios/config_yaml.h (motron_config) (yaml-cpp stays out of the
+// embeddable core).
 #pragma once
 
 #include <string>
@@ -32,21 +33,29 @@ struct TrainConfig {
   int batch_size = 32;
   long iterations = 10000;
   double learning_rate = 1e-3;
+  // Learning-rate schedule (docs/training.md). The rate used at an iteration is
+  // scheduled_learning_rate() of it: a linear warm-up over the first lr_warmup optimiser steps
+  // (after a fresh optimiser: a new run or `train --init-from`, so the first AMSGrad steps, whose
+  // second moments are still unknown, cannot undo a trained model), then, from iteration
+  // lr_decay_start on (-1 = never), a halving every lr_half_life iterations.
+  long lr_warmup = 0;
+  long lr_decay_start = -1;
+  long lr_half_life = 10000;
   double beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
   double weight_decay = 0.01;
   bool amsgrad = true;
-  double loss_scale = 1e-3;     // applied before clipping (spec 4.4)
+  double loss_scale = 1e-3;  // applied before clipping (spec 4.4)
   double clip_norm = 1.0;
   long curriculum_iterations = 0;
-  bool mirror = true;           // mirrored copies as extra data (spec 6.5)
-  bool yaw_augment = false;     // random rotation about the vertical (spec 13.9.4)
-  double node_dropout = 0.0;    // probability per (batch element, node) (spec 12.4)
+  bool mirror = true;         // mirrored copies as extra data (spec 6.5)
+  bool yaw_augment = false;   // random rotation about the vertical (spec 13.9.4)
+  double node_dropout = 0.0;  // probability per (batch element, node) (spec 12.4)
   unsigned long long seed = 52345;
   int threads = 2;
   long checkpoint_every = 1000;
   long validate_every = 500;
   int val_batches = 8;
-  long log_every = 10;          // iterations between progress lines
+  long log_every = 10;  // iterations between progress lines
   std::string out_dir = "runs/default";
 };
 

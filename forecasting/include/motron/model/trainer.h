@@ -23,10 +23,17 @@
 namespace motron {
 
 struct StepResult {
-  double loss = 0;       // L of spec 4.4 on this batch (before the 1e-3 scale)
-  double grad_norm = 0;  // global norm of the scaled gradient before clipping
-  int horizon = 0;       // T' of this batch
+  double loss = 0;           // L of spec 4.4 on this batch (before the 1e-3 scale)
+  double grad_norm = 0;      // global norm of the scaled gradient before clipping
+  int horizon = 0;           // T' of this batch
+  double learning_rate = 0;  // the scheduled rate this step used
 };
+
+// The learning rate of the step that completes `iteration` + 1 with the optimiser's
+// `optimizer_step` + 1-th update (TrainConfig's schedule fields). Exactly config.learning_rate
+// when neither warm-up nor decay applies, so runs without a schedule are unchanged bit for bit.
+double scheduled_learning_rate(const TrainConfig& config, int64_t iteration,
+                               int64_t optimizer_step);
 
 class Trainer {
  public:
@@ -64,6 +71,11 @@ class Trainer {
   // model configuration and skeleton; throws motron::Error naming `path` otherwise, or if the
   // training data no longer has the same number of windows.
   void restore(const Checkpoint& ckpt, const std::string& path);
+  // Starts from the weights of `ckpt` (an export or a training state) with a fresh optimiser
+  // and data order, continuing its iteration count (`iteration`, or 0 if negative) so the
+  // horizon curriculum and the learning-rate decay go on where it stopped. Same checks as
+  // restore(). Used by `train --init-from`, normally with a warm-up (train.lr_warmup).
+  void init_from(const Checkpoint& ckpt, const std::string& path, int64_t iteration);
 
  private:
   struct ThreadWork;

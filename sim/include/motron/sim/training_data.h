@@ -21,7 +21,11 @@ namespace motron::sim {
 // Clip files under `paths` (folders recursively, sorted by path; files as given). In folders,
 // .bvh, .mclip and H3.6M files named ACTION_N.txt (each optionally .gz) are taken; other files
 // (labels, json, licences) are ignored. Throws motron::Error for a path that does not exist.
-std::vector<std::string> list_clip_files(const std::vector<std::string>& paths);
+// Files under `exclude` (files or folders, compared as canonical paths) are left out: that is how
+// validation clips held out by clip stay out of a training folder that contains them.
+std::vector<std::string> list_clip_files(const std::vector<std::string>& paths,
+                                         const std::vector<std::string>& exclude = {},
+                                         int* excluded = nullptr);
 
 // The skeleton a config names: a built-in name (model_setup.h), "from-data" (the hierarchy of
 // the first clip file of train_data) or the path of a clip file.
@@ -31,14 +35,16 @@ struct DataReport {
   int files = 0;
   int sequences = 0;
   int64_t frames = 0;  // at the model rate, all sequences
+  int excluded = 0;    // clip files left out because `exclude` names them
 };
 
 // Loads every clip under `paths` as sequences of `skeleton`'s dynamic joints at `fps`. A clip
 // whose joints (names, parents) differ from the skeleton's is an error naming the file; static
 // flags come from `skeleton`. Files are imported on up to `threads` threads; the result does not
-// depend on the thread count.
+// depend on the thread count. Clip files under `exclude` are left out (list_clip_files).
 SequenceSet load_training_sequences(const std::vector<std::string>& paths, const Skeleton& skeleton,
                                     double fps, bool mirror, int threads,
-                                    DataReport* report = nullptr);
+                                    DataReport* report = nullptr,
+                                    const std::vector<std::string>& exclude = {});
 
 }  // namespace motron::sim

@@ -79,18 +79,19 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   sim::DataReport tr, vr;
   const SequenceSet train = sim::load_training_sequences(
       cfg.train.train_data, skeleton, cfg.model.fps, cfg.train.mirror, cfg.train.threads, &tr,
-      /*exclude=*/cfg.train.val_data);
+      /*exclude=*/cfg.train.val_data, cfg.train.skip_other_skeletons);
   SequenceSet val;
   if (!cfg.train.val_data.empty())
     val = sim::load_training_sequences(cfg.train.val_data, skeleton, cfg.model.fps, false,
-                                       cfg.train.threads, &vr);
+                                       cfg.train.threads, &vr, {}, cfg.train.skip_other_skeletons);
   Trainer trainer(cfg.model, cfg.train, skeleton, &train, &val);
 
   TrainRunResult res;
   res.num_windows = trainer.num_windows();
   if (log)
     *log << "train: " << tr.files << " files"
-         << (tr.excluded ? " (" + std::to_string(tr.excluded) + " held out for validation)" : "")
+         << (tr.excluded ? ", " + std::to_string(tr.excluded) + " held out for validation" : "")
+         << (tr.skipped ? ", " + std::to_string(tr.skipped) + " of another hierarchy left out" : "")
          << " -> " << tr.sequences << " sequences, " << tr.frames << " frames, "
          << trainer.num_windows() << " windows of " << cfg.model.history + cfg.model.horizon
          << " frames; val: " << vr.files << " files, " << trainer.num_validation_batches()

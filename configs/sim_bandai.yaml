@@ -2,7 +2,7 @@
 # hierarchy of assets/mocap/dataset-2_walk_normal_001.bvh.gz): dynamic root rotation node plus the
 # root-position branch (spec 13.9), 30 Hz BVH resampled to 25 Hz, 2 s history, 1 s horizon.
 # Training: sets 1 and 2 (set 2: walk, run, turns, raising and waving hands in three styles; set 1:
-# 15 actions in 15 styles, the same 21-joint hierarchy), except the validation clips, which are
+# 15 actions in 15 styles, the same 21-joint hierarchy except its 11 "normal" clips), except the validation clips, which are
 # held out by clip and stratified by action: per action and style of set 2, and per action of
 # set 1 (its "active" style), the first clip long enough for one 3 s window (>= 90 frames at
 # 30 Hz; set 2's run and raise-hand clips and set 1's run and dash clips are all shorter, so they
@@ -25,6 +25,8 @@ train:
   train_data:
     - ../../shared/data/bandai/set2/data
     - ../../shared/data/bandai/set1/data
+  # Set 1 holds 11 clips of a 26-joint rig (its "normal" style); they are left out.
+  skip_other_skeletons: true
   val_data:
     - ../../shared/data/bandai/set2/data/dataset-2_walk-turn-left_active_001.bvh.gz
     - ../../shared/data/bandai/set2/data/dataset-2_walk-turn-left_feminine_001.bvh.gz

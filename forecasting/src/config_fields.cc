@@ -29,6 +29,8 @@ std::vector<ConfigField> train_config_fields(TrainConfig& c) {
       {"train_data", F::kStringList, &c.train_data, true,
        "folders/files: H3.6M subject folders or BVH folders"},
       {"val_data", F::kStringList, &c.val_data, false, "validation folders/files"},
+      {"skip_other_skeletons", F::kBool, &c.skip_other_skeletons, false,
+       "leave out clips of another hierarchy instead of failing"},
       {"batch_size", F::kInt, &c.batch_size, false, "B"},
       {"iterations", F::kLong, &c.iterations, false, "training iterations"},
       {"learning_rate", F::kDouble, &c.learning_rate, false, "AdamW lr"},

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <memory>
 #include <regex>
 #include <thread>
 
@@ -69,9 +70,16 @@ void check_same_joints(const Clip& clip, const Skeleton& skeleton, const std::st
 }
 
 // The sequences of one file (see the header for phases and mirroring).
+// With `skip_other_skeletons`, a clip of another hierarchy gives no sequences and sets *skipped.
 std::vector<TrainingSequence> file_sequences(const std::string& path, const Skeleton& skeleton,
-                                             double fps, bool mirror) {
+                                             double fps, bool mirror, bool skip_other_skeletons,
+                                             bool* skipped) {
   Clip clip = import_clip(path);
+  if (skip_other_skeletons &&
+      (clip.skeleton.joints != skeleton.joints || clip.skeleton.parents != skeleton.parents)) {
+    *skipped = true;
+    return {};
+  }
   check_same_joints(clip, skeleton, path);
   clip.skeleton.is_static = skeleton.is_static;
   const std::vector<int> dyn = skeleton.dynamic_joints();
@@ -168,16 +176,19 @@ Skeleton resolve_model_skeleton(const ModelConfig& model, const TrainConfig& tra
 
 SequenceSet load_training_sequences(const std::vector<std::string>& paths, const Skeleton& skeleton,
                                     double fps, bool mirror, int threads, DataReport* report,
-                                    const std::vector<std::string>& exclude) {
+                                    const std::vector<std::string>& exclude,
+                                    bool skip_other_skeletons) {
   int excluded = 0;
   const std::vector<std::string> files = list_clip_files(paths, exclude, &excluded);
   std::vector<std::vector<TrainingSequence>> per_file(files.size());
+  std::unique_ptr<bool[]> skipped(new bool[files.size()]());
   std::vector<std::exception_ptr> errors(files.size());
   std::atomic<size_t> next{0};
   auto work = [&] {
     for (size_t i; (i = next.fetch_add(1)) < files.size();) {
       try {
-        per_file[i] = file_sequences(files[i], skeleton, fps, mirror);
+        per_file[i] =
+            file_sequences(files[i], skeleton, fps, mirror, skip_other_skeletons, &skipped[i]);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -201,6 +212,8 @@ SequenceSet load_training_sequences(const std::vector<std::string>& paths, const
     report->sequences = static_cast<int>(set.sequences.size());
     report->frames = set.total_frames();
     report->excluded = excluded;
+    report->skipped =
+        static_cast<int>(std::count(skipped.get(), skipped.get() + files.size(), true));
   }
   return set;
 }

@@ -29,7 +29,10 @@ struct ModelConfig {
 struct TrainConfig {
   // Data: folders and/or files; H3.6M subject folders (S1, ...) or Bandai BVH folders.
   std::vector<std::string> train_data;
-  std::vector<std::string> val_data;
+  std::vector<std::string> val_data;  // files named here are left out of train_data folders
+  // Clips of another hierarchy in train_data/val_data folders: an error (false) or left out and
+  // counted in the log (true).
+  bool skip_other_skeletons = false;
   int batch_size = 32;
   long iterations = 10000;
   double learning_rate = 1e-3;

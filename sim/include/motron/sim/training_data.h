@@ -36,15 +36,19 @@ struct DataReport {
   int sequences = 0;
   int64_t frames = 0;  // at the model rate, all sequences
   int excluded = 0;    // clip files left out because `exclude` names them
+  int skipped = 0;     // clip files of another hierarchy left out (skip_other_skeletons)
 };
 
 // Loads every clip under `paths` as sequences of `skeleton`'s dynamic joints at `fps`. A clip
 // whose joints (names, parents) differ from the skeleton's is an error naming the file; static
 // flags come from `skeleton`. Files are imported on up to `threads` threads; the result does not
-// depend on the thread count. Clip files under `exclude` are left out (list_clip_files).
+// depend on the thread count. Clip files under `exclude` are left out (list_clip_files). With
+// `skip_other_skeletons`, clips of another hierarchy are left out (and counted) instead of being
+// an error: Bandai set 1 mixes 21- and 26-joint rigs in one folder.
 SequenceSet load_training_sequences(const std::vector<std::string>& paths, const Skeleton& skeleton,
                                     double fps, bool mirror, int threads,
                                     DataReport* report = nullptr,
-                                    const std::vector<std::string>& exclude = {});
+                                    const std::vector<std::string>& exclude = {},
+                                    bool skip_other_skeletons = false);
 
 }  // namespace motron::sim

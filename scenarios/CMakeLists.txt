@@ -22,6 +22,9 @@ add_library(motron_scenarios
   src/forecaster_setup.cc
   src/run_metrics.cc
   src/runner.cc
+  src/runner_setup.cc
+  src/runner_stages.cc
+  src/runner_outputs.cc
   src/run_render.cc
   src/study.cc
   src/study_driver.cc

@@ -1,0 +1,135 @@
+// What a scenario run writes at the end: the run-level figures (distances, contacts, stops,
+// task, forecast counts) and the files results.csv, summary.json, masks.csv, trace.csv and
+// timings.csv, each atomically, results.csv last.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "motron/atomic_file.h"
+#include "motron/error.h"
+#include "runner_internal.h"
+
+namespace motron::scenarios::runner {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string json_number(double v) {
+  return std::isfinite(v) ? format_value(v) : "null";
+}
+
+}  // namespace
+
+// The figures of the whole run, set once after the last step (the per-step ones were added as
+// the run went), and the total wall time.
+void finish_metrics(RunState& r) {
+  MetricAccumulator& M = r.out.metrics;
+  RunTimings& tm = r.out.timings;
+  const Tallies& y = r.tally;
+  const long k = r.k;
+  M.set("min_distance_m", -1, "body", std::isfinite(y.min_dist) ? y.min_dist : kProximityMargin);
+  M.set("min_distance_m", -1, "any",
+        std::isfinite(y.min_dist_any) ? y.min_dist_any : kProximityMargin);
+  M.set("contact_steps", -1, "body", double(y.contact_steps));
+  M.set("contact_events", -1, "body", double(y.contact_events));
+  M.set("protective_stops", -1, "robot", double(y.stops));
+  M.set("protective_stop_s", -1, "robot", y.stop_time);
+  M.set("mean_speed_scale", -1, "robot", k > 0 ? y.scale_sum / double(k) : 1.0);
+  M.set("max_risk", -1, "robot", y.risk_max);
+  M.set("task_success", -1, "task", r.out.success ? 1 : 0);
+  M.set("task_time_s", -1, "task", r.out.success ? r.out.task_time_s : NAN);
+  M.set("simulated_s", -1, "task", r.out.simulated_s);
+  M.set("forecast_queries", -1, "forecast", double(y.queries));
+  M.set("padded_queries", -1, "forecast", double(y.padded_queries));
+  M.set("visible_fraction", -1, "observation",
+        y.dynamic_sum > 0 ? double(y.visible_sum) / double(y.dynamic_sum) : 1.0);
+
+  tm.total_s = std::chrono::duration<double>(Clock::now() - r.t_start).count();
+  tm.steps = k;
+}
+
+// results.csv (tidy, reproducible, also kept in RunSummary) and, with an output folder, the
+// other files. results.csv is written last: a folder that has it holds a finished run.
+void write_outputs(RunState& r) {
+  const Scenario& s = r.st.s;
+  const RunOptions& opt = r.opt;
+  RunSummary& out = r.out;
+  const MetricAccumulator& M = out.metrics;
+  RunTimings& tm = out.timings;
+  const long k = r.k;
+  // results.csv: tidy and reproducible.
+  const std::string run = opt.run_id.empty() ? s.name : opt.run_id;
+  std::ostringstream csv;
+  csv << "run,metric,horizon_ms,joint_group,value\n";
+  for (const MetricAccumulator::Row& row : M.rows())
+    csv << csv_field(run) << ',' << row.metric << ','
+        << (row.horizon_ms >= 0 ? std::to_string(row.horizon_ms) : "") << ',' << row.group << ','
+        << format_value(row.value) << '\n';
+  out.results_csv = csv.str();
+
+  if (!opt.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(opt.out_dir, ec);
+    if (ec) throw file_error(opt.out_dir, 0, "cannot create the output folder");
+    std::ostringstream js;
+    js << "{\n  \"run\": " << json_string(run) << ",\n  \"scenario\": " << json_string(s.path)
+       << ",\n  \"task\": " << json_string(task_name(s.robot.task))
+       << ",\n  \"forecaster\": " << json_string(forecaster_name(s.forecaster.kind))
+       << ",\n  \"safety_rule\": " << json_string(safety_rule_name(s.safety.rule))
+       << ",\n  \"seed\": " << s.seed << ",\n  \"steps\": " << k
+       << ",\n  \"success\": " << (out.success ? "true" : "false")
+       << ",\n  \"task_time_s\": " << json_number(out.success ? out.task_time_s : NAN)
+       << ",\n  \"metrics\": [";
+    bool first = true;
+    for (const MetricAccumulator::Row& row : M.rows()) {
+      js << (first ? "\n" : ",\n") << "    {\"metric\": " << json_string(row.metric)
+         << ", \"horizon_ms\": " << (row.horizon_ms >= 0 ? std::to_string(row.horizon_ms) : "null")
+         << ", \"joint_group\": " << json_string(row.group)
+         << ", \"value\": " << json_number(row.value) << ", \"count\": " << row.count << "}";
+      first = false;
+    }
+    js << "\n  ]\n}\n";
+    std::ostringstream tcsv;
+    tcsv << "stage,seconds,calls,ms_per_call\n";
+    for (const auto& [stage, sec] : tm.seconds) {
+      const long c = tm.calls[stage];
+      tcsv << stage << ',' << format_value(sec) << ',' << c << ','
+           << format_value(c > 0 ? 1000 * sec / double(c) : 0) << '\n';
+    }
+    tcsv << "total," << format_value(tm.total_s) << ',' << k << ','
+         << format_value(k > 0 ? 1000 * tm.total_s / double(k) : 0) << '\n';
+    tcsv << "real_time_factor," << format_value(tm.total_s > 0 ? out.simulated_s / tm.total_s : 0)
+         << ",,\n";
+    write_file_atomically((fs::path(opt.out_dir) / "masks.csv").string(), r.masks.str());
+    write_file_atomically((fs::path(opt.out_dir) / "trace.csv").string(), r.trace.str());
+    write_file_atomically((fs::path(opt.out_dir) / "timings.csv").string(), tcsv.str());
+    write_file_atomically((fs::path(opt.out_dir) / "summary.json").string(), js.str());
+    // Last: a folder with results.csv is a finished run.
+    write_file_atomically((fs::path(opt.out_dir) / "results.csv").string(), out.results_csv);
+  }
+}
+
+}  // namespace motron::scenarios::runner

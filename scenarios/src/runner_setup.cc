@@ -1,0 +1,140 @@
+// What a scenario run builds once (clip, scene, forecaster, occlusion models, safety layer, task
+// controller) and the two helpers that touch the MuJoCo state outside the stages: the sensor
+// placement check and the kinematic placement of the human.
+#include <cmath>
+
+#include "motron/error.h"
+#include "motron/sim/mocap_import.h"
+#include "runner_internal.h"
+
+namespace motron::scenarios::runner {
+
+uint64_t mix_seed(uint64_t seed, uint64_t salt) {
+  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (salt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+namespace {
+
+// The skeleton joint a handover reaches for: "right_hand" / "left_hand" by side and name, or
+// an exact joint name.
+int hand_joint(const Scenario& s, const Skeleton& skel) {
+  const std::string& h = s.robot.hand_joint;
+  if (h == "right_hand" || h == "left_hand") {
+    const int side = h == "right_hand" ? -1 : 1;
+    for (const char* base : {"Hand", "hand", "Wrist", "wrist"})
+      for (int j = 0; j < skel.num_joints(); ++j)
+        if (side_of(skel.joints[size_t(j)]) == side && strip_side(skel.joints[size_t(j)]) == base)
+          return j;
+  }
+  const int j = skel.index_of(h);
+  if (j < 0) throw file_error(s.path, 0, "robot.hand: the skeleton has no joint '" + h + "'");
+  return j;
+}
+
+// The handover zone that the safety layer and the body-distance metric leave out: the whole
+// arm on the hand's side (from the first joint below the midline down to the fingers), the
+// collaborative zone in which ISO/TS 15066 lets contact be limited by power and force instead of
+// separation. The task is to touch that hand, so separation cannot apply there.
+std::vector<int> handover_zone(const Skeleton& skel, int hand) {
+  int top = hand;
+  while (skel.parents[size_t(top)] >= 0 &&
+         side_of(skel.joints[size_t(skel.parents[size_t(top)])]) != 0)
+    top = skel.parents[size_t(top)];
+  std::vector<int> out;
+  for (int j = 0; j < skel.num_joints(); ++j) {
+    bool below = false;
+    for (int a = j; a >= 0; a = skel.parents[size_t(a)])
+      if (a == top) below = true;
+    if (below) out.push_back(j);
+  }
+  return out;
+}
+
+std::unique_ptr<OcclusionModel> make_model(const OcclusionSpec& o, const Skeleton& skel,
+                                           uint64_t seed) {
+  if (o.type == "random_dropout") return make_random_dropout(o.dropout, seed);
+  if (o.type == "limbs") return make_limb_occlusion(skel, o.limbs);
+  if (o.type == "line_of_sight") return make_line_of_sight(o.line_of_sight);
+  if (o.type == "rotation_noise") return make_rotation_noise(o.sigma, seed);
+  return make_dropped_frames(o.rate, seed);
+}
+
+}  // namespace
+
+Setup::Setup(const Scenario& scenario) : s(scenario) {
+  Clip raw;
+  try {
+    raw = sim::import_clip(s.human.clip);
+  } catch (const Error& e) {
+    throw file_error(s.path, 0, std::string("human.clip: ") + e.what());
+  }
+  clip = place_clip(s, raw);
+  truth = std::make_unique<HumanTruth>(&clip, s.human.time_offset_s);
+  scene = std::make_unique<Scene>(s, clip);
+  fc = make_scenario_forecaster(s, clip, truth.get());
+  for (size_t i = 0; i < s.occlusion.size(); ++i) {
+    try {
+      occlusion.add(make_model(s.occlusion[i], clip.skeleton, mix_seed(s.seed, 100 + i)));
+    } catch (const Error& e) {
+      throw file_error(s.path, 0, "occlusion." + std::to_string(i) + ": " + e.what());
+    }
+  }
+  if (s.robot.task == Task::kHandover) {
+    hand = hand_joint(s, clip.skeleton);
+    exempt = handover_zone(clip.skeleton, hand);
+  }
+  safety = std::make_unique<SafetyLayer>(s.safety, scene->model(), clip.skeleton,
+                                         scene->robot().geoms, exempt);
+  task = make_task_controller(s, *scene);
+}
+
+// The sensor must not sit inside a body: checked with the robot at its start pose and the
+// human at its first pose.
+void check_sensors(const Setup& st, mjData* d) {
+  for (size_t i = 0; i < st.s.occlusion.size(); ++i) {
+    const OcclusionSpec& o = st.s.occlusion[i];
+    if (o.type != "line_of_sight") continue;
+    const mjModel* m = st.scene->model();
+    SensorPose pose;
+    try {
+      pose = sensor_pose(o.line_of_sight, m, d);
+    } catch (const Error& e) {
+      throw file_error(st.s.path, 0, "occlusion." + std::to_string(i) + ": " + e.what());
+    }
+    const Vec3d pos = pose.position;
+    const int mount = pose.mount_body;
+    try {
+      check_sensor_clear(m, d, pos, mount);
+    } catch (const Error& e) {
+      throw file_error(st.s.path, 0, "occlusion." + std::to_string(i) + ".position: " + e.what());
+    }
+  }
+}
+
+void place_human(const Setup& st, double t, mjData* d, std::vector<Quatd>* local, Vec3d* root) {
+  st.truth->pose(t, local->data(), root);
+  const sim::HumanoidReplay& h = st.scene->human();
+  const Skeleton& sk = st.clip.skeleton;
+  for (int j = 0; j < sk.num_joints(); ++j) {
+    const int a = h.qpos_address(j);
+    if (a < 0) continue;
+    if (j == 0) {
+      for (int c = 0; c < 3; ++c) d->qpos[a + c] = (*root)[c];
+      for (int c = 0; c < 4; ++c) d->qpos[a + 3 + c] = (*local)[0][c];
+    } else {
+      for (int c = 0; c < 4; ++c) d->qpos[a + c] = (*local)[size_t(j)][c];
+    }
+  }
+  // Kinematic: no velocity of its own enters the dynamics.
+  const mjModel* m = st.scene->model();
+  for (int j = 0; j < m->njnt; ++j)
+    if (st.scene->is_human_body(m->jnt_bodyid[j])) {
+      const int nd = m->jnt_type[j] == mjJNT_FREE ? 6 : m->jnt_type[j] == mjJNT_BALL ? 3 : 1;
+      for (int k = 0; k < nd; ++k) d->qvel[m->jnt_dofadr[j] + k] = 0;
+    }
+}
+
+}  // namespace motron::scenarios::runner

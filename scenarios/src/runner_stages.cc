@@ -1,0 +1,319 @@
+// The stages of one control step of a scenario run, in the order run_scenario (runner.cc) calls
+// them. Each reads and writes the RunState it is given; the timed ones add to timings.csv under
+// the stage name shown in their StageTimer.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "motron/kinematics.h"
+#include "motron/metrics/pose_metrics.h"
+#include "runner_internal.h"
+
+namespace motron::scenarios::runner {
+
+namespace {
+
+double geodesic(const Quatd& a, const Quatd& b) {
+  const double d = std::min(1.0, std::fabs(a.dot(b)) / (a.norm() * b.norm()));
+  return 2 * std::acos(d);
+}
+
+}  // namespace
+
+// The human at its true pose for t, and mj_forward: every later stage (distances, sensing, the
+// safety layer's iso rule, rendering) reads the scene in this state.
+void replay_human(RunState& r) {
+  StageTimer timer{&r.out.timings, "replay"};
+  place_human(r.st, r.t, r.d, &r.local, &r.root);
+  mj_forward(r.st.scene->model(), r.d);
+}
+
+// Human–robot distances and contacts from MuJoCo's contact list (the human geoms' 1.5 m margin
+// puts every near pair there): the body metrics and the trace's distance, the handover zone
+// left out of all but min_distance "any".
+void read_distances(RunState& r) {
+  const mjModel* m = r.st.scene->model();
+  const mjData* d = r.d;
+  const Scene& scene = *r.st.scene;
+  Tallies& y = r.tally;
+  bool contact_now = false;
+  r.dist_now = kProximityMargin;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    const bool h1 = scene.is_human_body(b1), h2 = scene.is_human_body(b2);
+    if (h1 == h2) continue;
+    if (!scene.is_robot_body(h1 ? b2 : b1)) continue;
+    const int hb = h1 ? b1 : b2;
+    bool zone = false;
+    for (int j : r.st.exempt) zone = zone || scene.joint_body()[size_t(j)] == hb;
+    y.min_dist_any = std::min(y.min_dist_any, con.dist);
+    if (zone) continue;
+    y.min_dist = std::min(y.min_dist, con.dist);
+    r.dist_now = std::min(r.dist_now, con.dist);
+    contact_now = contact_now || con.dist < 0;
+  }
+  y.contact_steps += contact_now;
+  y.contact_events += contact_now && !y.in_contact;
+  y.in_contact = contact_now;
+}
+
+// What the sensor delivers: the true pose degraded by the occlusion stack, a dropped frame
+// replaced by the previous one, the mask recorded (masks.csv, visible fraction), the observed
+// joints placed in the world and the last sighting of each joint kept for a forecaster-less
+// target.
+void sense(RunState& r) {
+  StageTimer timer{&r.out.timings, "occlusion"};
+  const Skeleton& skel = r.st.clip.skeleton;
+  const int J = skel.num_joints();
+  Observation& obs = r.obs;
+  obs.time_s = r.t;
+  obs.root_translation = r.root;
+  std::copy(r.local.begin(), r.local.end(), obs.local.begin());
+  std::fill(obs.visible.begin(), obs.visible.end(), 1);
+  obs.dropped = false;
+  forward_kinematics<double>(skel, r.local.data(), r.root, true, r.true_world.data(), r.rot.data());
+  SensorContext ctx;
+  ctx.skeleton = &skel;
+  ctx.step = int(r.k);
+  ctx.time_s = r.t;
+  ctx.dt_s = r.dt;
+  ctx.model = r.st.scene->model();
+  ctx.data = r.d;
+  ctx.joint_world = &r.true_world;
+  ctx.joint_body = &r.st.scene->joint_body();
+  ctx.human_root_body = r.st.scene->human_root_body();
+  ctx.robot_root_body = r.st.scene->robot().root_body;
+  r.st.occlusion.apply(ctx, &obs);
+  // A dropped frame delivers nothing new: everyone downstream (forecaster, safety layer,
+  // targets) sees the previous observation.
+  if (obs.dropped && r.k > 0) {
+    obs.local = r.held.local;
+    obs.visible = r.held.visible;
+    obs.root_translation = r.held.root_translation;
+  }
+  r.held.local = obs.local;
+  r.held.visible = obs.visible;
+  r.held.root_translation = obs.root_translation;
+  std::string mask(static_cast<size_t>(J), '1');
+  for (int j = 0; j < J; ++j) {
+    mask[size_t(j)] = obs.visible[size_t(j)] ? '1' : '0';
+    if (r.dynamic[size_t(j)]) {
+      r.tally.visible_sum += obs.visible[size_t(j)] != 0;
+      ++r.tally.dynamic_sum;
+    }
+  }
+  r.masks << r.k << ',' << format_value(r.t * 1000) << ',' << (obs.dropped ? 1 : 0) << ',' << mask
+          << '\n';
+  forward_kinematics<double>(skel, obs.local.data(), obs.root_translation, true, r.obs_world.data(),
+                             r.rot.data());
+  if (!obs.dropped)
+    for (int j = 0; j < J; ++j)
+      if (obs.visible[size_t(j)]) {
+        r.last_seen_world[size_t(j)] = r.obs_world[size_t(j)];
+        r.seen_once[size_t(j)] = 1;
+      }
+}
+
+// The forecaster in the loop: fed every step (a lost frame as observe_dropped, so model frames
+// keep their spacing), queried every forecast_every steps; between queries the last forecast
+// stands.
+void feed_forecaster(RunState& r) {
+  if (!r.stream) return;
+  StageTimer timer{&r.out.timings, "forecast"};
+  if (r.obs.dropped && r.k > 0)
+    r.stream->observe_dropped(r.t);
+  else
+    r.stream->observe(r.t, r.obs.local.data(), r.obs.root_translation, r.obs.visible.data());
+  if (r.query_step) {
+    if (r.st.fc.oracle) r.st.fc.oracle->set_present(r.stream->latest_time());
+    const StreamingForecast& q = r.stream->query(r.st.fc.steps);
+    r.forecast = &q.forecast;
+    r.forecast_present = q.present_time_s;
+    r.forecast_padded = q.padded;
+    ++r.tally.queries;
+    r.tally.padded_queries += q.padded;
+  }
+}
+
+// Scores a fresh forecast against the true future: errors per metric horizon for all, visible
+// and occluded joints (visibility at the query's present), predicted spread, and the NLL of the
+// whole true future. Queries whose history was still padded (the first H frames) are not scored:
+// their input is not a real history.
+void score_forecast(RunState& r) {
+  if (!(r.stream && r.query_step && r.forecast && !r.forecast_padded)) return;
+  StageTimer timer{&r.out.timings, "metrics"};
+  const Setup& st = r.st;
+  const Scenario& s = st.s;
+  const Skeleton& skel = st.clip.skeleton;
+  const int J = skel.num_joints();
+  const Forecast* forecast = r.forecast;
+  const double step_s = r.step_s;
+  MetricAccumulator& M = r.out.metrics;
+  const std::vector<uint8_t>& hv = r.stream->history_visibility();
+  const uint8_t* vis_now = hv.data() + size_t(st.fc.history - 1) * J;
+  for (double h : s.metric_horizons_s) {
+    const int kk = int(std::lround(h * st.fc.fps));
+    if (kk < 1 || kk > st.fc.steps) continue;
+    const double tt = r.forecast_present + kk * step_s;
+    if (!st.truth->inside(tt)) continue;
+    const int hms = int(std::lround(kk * step_s * 1000));
+    Vec3d troot;
+    st.truth->pose(tt, r.truth_pose.data(), &troot);
+    std::copy_n(forecast->point.pose(kk - 1), J, r.pred.begin());
+    set_static_joints_identity(skel, r.pred.data());
+    const std::vector<Quatd>& pred = r.pred;
+    const std::vector<Quatd>& truth_pose = r.truth_pose;
+    M.add("mae_l2", hms, "all", mae_l2(pred.data(), truth_pose.data(), J));
+    M.add("mpjpe_mm", hms, "all", 1000 * mpjpe(skel, pred.data(), truth_pose.data()));
+    M.add("root_position_error_m", hms, "root",
+          (forecast->point.root_translation[size_t(kk - 1)] - troot).norm());
+    const std::vector<Vec3d> pp = root_relative_positions(skel, pred.data());
+    const std::vector<Vec3d> tp = root_relative_positions(skel, truth_pose.data());
+    for (int j = 0; j < J; ++j) {
+      if (!r.dynamic[size_t(j)]) continue;
+      const std::string g = vis_now[j] ? "visible" : "occluded";
+      M.add("joint_angle_error_rad", hms, g, geodesic(pred[size_t(j)], truth_pose[size_t(j)]));
+      M.add("joint_angle_error_rad", hms, "all", geodesic(pred[size_t(j)], truth_pose[size_t(j)]));
+      M.add("joint_position_error_mm", hms, g, 1000 * (pp[size_t(j)] - tp[size_t(j)]).norm());
+      M.add("joint_position_error_mm", hms, "all", 1000 * (pp[size_t(j)] - tp[size_t(j)]).norm());
+      if (forecast->distribution) {
+        const double sd = forecast->distribution->rotation_std(kk - 1, j);
+        M.add("predicted_rotation_std_rad", hms, g, sd);
+        M.add("predicted_rotation_std_rad", hms, "all", sd);
+      }
+    }
+  }
+  // NLL of the whole true future, when it lies inside the clip.
+  const double t_end = r.forecast_present + st.fc.steps * step_s;
+  if (forecast->distribution && st.truth->inside(t_end)) {
+    r.truth_seq.resize(st.fc.steps, J);
+    for (int kk = 0; kk < st.fc.steps; ++kk)
+      st.truth->pose(r.forecast_present + (kk + 1) * step_s, r.truth_seq.pose(kk),
+                     &r.truth_seq.root_translation[size_t(kk)]);
+    const std::vector<double> ll = forecast->distribution->log_likelihood_per_step(r.truth_seq);
+    for (double h : s.metric_horizons_s) {
+      const int kk = int(std::lround(h * st.fc.fps));
+      if (kk < 1 || kk > st.fc.steps) continue;
+      M.add("nll", int(std::lround(kk * step_s * 1000)), "all", -ll[size_t(kk - 1)]);
+    }
+  }
+}
+
+// What the robot aims at (handover): the forecast hand at t + lead, placed in the world by
+// forward kinematics; without a forecast, the hand as last seen; before it was seen, nothing.
+// Then the task computes its nominal (unscaled) command, which the safety layer judges.
+void aim_and_plan(RunState& r) {
+  const Setup& st = r.st;
+  const Scenario& s = st.s;
+  const Skeleton& skel = st.clip.skeleton;
+  const int J = skel.num_joints();
+  TaskTarget target;
+  if (s.robot.task == Task::kHandover) {
+    const int hj = st.hand;
+    if (r.forecast) {
+      const Forecast* forecast = r.forecast;
+      const int kk =
+          std::clamp(int(std::lround((r.t + s.robot.lead_s - r.forecast_present) / r.step_s)), 1,
+                     forecast->point.frames());
+      std::copy_n(forecast->point.pose(kk - 1), J, r.fk_local.begin());
+      if (skel.is_static[0]) r.fk_local[0] = r.obs.local[0];
+      forward_kinematics<double>(skel, r.fk_local.data(),
+                                 forecast->point.root_translation[size_t(kk - 1)], true,
+                                 r.fc_world.data(), r.rot.data());
+      target.valid = true;
+      target.point = r.fc_world[size_t(hj)];
+    } else if (r.seen_once[size_t(hj)]) {
+      target.valid = true;
+      target.point = r.last_seen_world[size_t(hj)];
+    }
+  }
+  st.task->plan(target, r.d);
+}
+
+// The safety layer's speed scale and stop flag for this step (rule forecast or iso; none keeps
+// full speed), and the robot figures summed over the run.
+void decide_safety(RunState& r) {
+  const Scenario& s = r.st.s;
+  SafetyDecision dec;
+  {
+    StageTimer timer{&r.out.timings, "safety"};
+    if (s.safety.rule == SafetyRule::kForecast)
+      dec = r.st.safety->forecast_rule(r.t, r.forecast, r.forecast_present, r.step_s, r.obs,
+                                       r.obs_world, r.plan,
+                                       mix_seed(s.seed, 1000000 + uint64_t(r.k)));
+    else if (s.safety.rule == SafetyRule::kIso)
+      dec = r.st.safety->iso_rule(r.t, r.obs, r.obs_world, r.d, r.st.task->nominal_speed());
+  }
+  Tallies& y = r.tally;
+  y.stops += dec.stop && !y.stopped;
+  y.stopped = dec.stop;
+  if (dec.stop) y.stop_time += r.dt;
+  y.scale_sum += dec.scale;
+  y.risk_max = std::max(y.risk_max, dec.risk);
+  r.dec = dec;
+}
+
+// One video frame (rendering on): the scene before physics, the forecast and a status line
+// naming the safety state.
+void render_frame(RunState& r) {
+  if (!r.renderer) return;
+  StageTimer timer{&r.out.timings, "render"};
+  const SafetyDecision& dec = r.dec;
+  char status[128];
+  std::snprintf(status, sizeof status, "safety %s: %s", safety_rule_name(r.st.s.safety.rule),
+                dec.stop        ? "PROTECTIVE STOP"
+                : dec.scale < 1 ? "slowed"
+                                : "full speed");
+  std::string line = status;
+  if (dec.scale < 1 && !dec.stop) {
+    char b[32];
+    std::snprintf(b, sizeof b, " x%.2f", dec.scale);
+    line += b;
+  }
+  r.renderer->frame(r.t, int(r.k), r.d, r.forecast, r.forecast_present, r.obs, line);
+}
+
+// Task progress against the truth (the true hand, not the forecast one): the task error, the
+// trace row, and whether the task succeeded at this step (then the run ends before physics).
+bool record_task(RunState& r) {
+  const Setup& st = r.st;
+  const SafetyDecision& dec = r.dec;
+  const Vec3d true_target = st.hand >= 0 ? r.true_world[size_t(st.hand)] : Vec3d::Zero();
+  const double task_err = st.task->task_error(true_target, r.d);
+  r.out.metrics.add("task_error_m", -1, "all", task_err);
+  r.trace << r.k << ',' << format_value(r.t * 1000) << ',' << format_value(dec.scale) << ','
+          << (dec.stop ? 1 : 0) << ',' << format_value(dec.risk) << ','
+          << format_value(dec.allowed_speed) << ',' << format_value(st.task->nominal_speed()) << ','
+          << format_value(r.dist_now) << ',' << format_value(task_err) << '\n';
+  return st.task->update_success(r.t, r.dt, true_target, r.d);
+}
+
+// The command scaled by the safety layer, then the physics substeps of one control period with
+// the human rewritten before each one, so the dynamics never move the kinematic human.
+void step_physics(RunState& r) {
+  StageTimer timer{&r.out.timings, "physics"};
+  const mjModel* m = r.st.scene->model();
+  r.st.task->apply(r.dec.scale, r.dt, r.d);
+  for (int sub = 0; sub < r.substeps; ++sub) {
+    place_human(r.st, r.t + sub * r.st.s.timestep, r.d, &r.local, &r.root);
+    mj_step(m, r.d);
+  }
+}
+
+// A progress line about every 2 s of wall time, for long runs watched by a person.
+void report_progress(RunState& r) {
+  if (!r.opt.progress || std::chrono::duration<double>(Clock::now() - r.last_progress).count() <= 2)
+    return;
+  r.last_progress = Clock::now();
+  const double wall = std::chrono::duration<double>(Clock::now() - r.t_start).count();
+  const long k = r.k;
+  char line[160];
+  std::snprintf(line, sizeof line, "run %s: step %ld/%ld, %.1f s simulated, real-time factor %.2fx",
+                r.st.s.name.c_str(), k + 1, r.steps, (k + 1) * r.dt,
+                wall > 0 ? (k + 1) * r.dt / wall : 0.0);
+  *r.opt.progress << line << std::endl;
+}
+
+}  // namespace motron::scenarios::runner

@@ -1,6 +1,7 @@
 // Baselines, the evaluator's method bookkeeping (mlmode, bo-N, nll, samples) and the metric table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -190,6 +191,135 @@ TEST(Evaluator, ModesDistributionAndSamples) {
   evaluate_windows({&c}, {{0, 9, "spin"}, {0, 30, "spin"}}, {&fm}, opt, &again);
   EXPECT_EQ(table.value("fake", "spin", "kde_nll", 3, A),
             again.value("fake", "spin", "kde_nll", 3, A));
+}
+
+// The root's path only (rotations stay at the identity): p(f) = f v + f^2 a / 2.
+Clip root_path_clip(int frames, const Vec3d& v, const Vec3d& a) {
+  Clip c;
+  c.skeleton = chain_skeleton();
+  c.fps = 25;
+  c.source = "walk";
+  c.resize(frames);
+  for (int f = 0; f < frames; ++f) c.root_translation[f] = double(f) * v + 0.5 * f * f * a;
+  return c;
+}
+
+TEST(Evaluator, RootPositionErrorOfTheBaselinesInClosedForm) {
+  const auto A = MetricTable::Average::kOverActions;
+  ZeroVelocityForecaster zv;
+  ConstantVelocityForecaster cv;
+  EvalOptions opt;
+  opt.steps = 6;
+  opt.root_position = true;
+  // Constant velocity, 0.05 m per frame (1.25 m/s at 25 Hz): holding still falls behind by
+  // 0.05 t m after t steps; continuing at the last velocity is exact.
+  const Clip walk = root_path_clip(40, Vec3d(0.04, -0.03, 0.0), Vec3d::Zero());
+  MetricTable t1;
+  evaluate_windows({&walk}, {{0, 5, "walk"}, {0, 20, "walk"}}, {&zv, &cv}, opt, &t1);
+  for (int step = 1; step <= 6; ++step) {
+    EXPECT_NEAR(t1.value("zero_velocity", "walk", "root_error_m", step, A), 0.05 * step, 1e-12);
+    EXPECT_NEAR(t1.value("constant_velocity", "walk", "root_error_m", step, A), 0.0, 1e-12);
+    // Rotations are the identity throughout: the joint metrics do not see the root's path.
+    EXPECT_NEAR(t1.value("zero_velocity", "walk", "mpjpe_mm", step, A), 0.0, 1e-9);
+  }
+  // Constant acceleration a = 0.01 m/frame^2 along y from rest: from present frame n, the truth
+  // at step t is a (n + t)^2 / 2. Holding still misses by a (2 n t + t^2) / 2; the last velocity
+  // a (n - 1/2) misses by a t (t + 1) / 2 whatever n is.
+  const Clip accel = root_path_clip(40, Vec3d::Zero(), Vec3d(0, 0.01, 0));
+  MetricTable t2;
+  evaluate_windows({&accel}, {{0, 5, "walk"}, {0, 20, "walk"}}, {&zv, &cv}, opt, &t2);
+  for (int step = 1; step <= 6; ++step) {
+    const double hold = 0.5 * (0.01 * (2 * 5 * step + step * step) +   // window n = 5
+                               0.01 * (2 * 20 * step + step * step));  // window n = 20
+    EXPECT_NEAR(t2.value("zero_velocity", "walk", "root_error_m", step, A), 0.5 * hold, 1e-12);
+    EXPECT_NEAR(t2.value("constant_velocity", "walk", "root_error_m", step, A),
+                0.01 * step * (step + 1) / 2, 1e-12);
+  }
+  // Off unless asked for.
+  MetricTable off;
+  opt.root_position = false;
+  evaluate_windows({&accel}, {{0, 5, "walk"}}, {&zv, &cv}, opt, &off);
+  EXPECT_TRUE(std::isnan(off.value("zero_velocity", "walk", "root_error_m", 1, A)));
+  EXPECT_EQ(std::count(off.metrics().begin(), off.metrics().end(), "root_error_m"), 0);
+}
+
+TEST(Evaluator, RootPositionErrorNeedsAPositionForecast) {
+  // FakeMixture does not say it predicts the root (it holds it): no root rows even when asked.
+  const Clip c = spinning_clip(60, 0.1);
+  FakeMixture fm(c);
+  EvalOptions opt;
+  opt.steps = 4;
+  opt.root_position = true;
+  MetricTable table;
+  evaluate_windows({&c}, {{0, 9, "spin"}}, {&fm}, opt, &table);
+  EXPECT_TRUE(std::isnan(
+      table.value("fake_mean", "spin", "root_error_m", 1, MetricTable::Average::kOverActions)));
+  EXPECT_TRUE(std::isnan(
+      table.value("mlmode", "spin", "root_error_m", 1, MetricTable::Average::kOverActions)));
+  EXPECT_FALSE(
+      std::isnan(table.value("mlmode", "spin", "mae_l2", 1, MetricTable::Average::kOverActions)));
+}
+
+// A mixture of three root paths around the truth, with known probabilities:
+//   A (pi 0.5): truth rotations, root 0.2 m off sideways at every step;
+//   B (pi 0.3): zero-velocity rotations, root 0.05 t m ahead after t steps;
+//   C (pi 0.2): truth rotations, root 0.1 m below.
+// The point is the probability-weighted mean of the three roots (as Motron's W-Mean root, spec
+// 13.4): the truth + (0.015 t, 0.1, -0.02).
+class RootModes : public PoseForecaster {
+ public:
+  explicit RootModes(const Clip& c) : clip_(c) {}
+  std::string name() const override { return "roots"; }
+  std::string point_method() const override { return "roots_mean"; }
+  int history_frames() const override { return 2; }
+  bool predicts_root_position() const override { return true; }
+  Forecast predict(const PoseSequence& history, int steps) const override {
+    const int present = int(std::lround(history.root_translation.back().x() / 0.1));
+    const PoseSequence truth = slice_clip(clip_, present + 1, steps);
+    PoseSequence a = truth, c = truth;
+    PoseSequence b = ZeroVelocityForecaster().predict(history, steps).point;
+    Forecast f;
+    f.point = truth;
+    for (int t = 0; t < steps; ++t) {
+      a.root_translation[t] = truth.root_translation[t] + Vec3d(0, 0.2, 0);
+      b.root_translation[t] = truth.root_translation[t] + Vec3d(0.05 * (t + 1), 0, 0);
+      c.root_translation[t] = truth.root_translation[t] + Vec3d(0, 0, -0.1);
+      f.point.root_translation[t] =
+          0.5 * a.root_translation[t] + 0.3 * b.root_translation[t] + 0.2 * c.root_translation[t];
+    }
+    f.modes = {b, a, c};  // not in order of pi
+    f.mode_weights = {0.3, 0.5, 0.2};
+    return f;
+  }
+
+ private:
+  const Clip& clip_;
+};
+
+TEST(Evaluator, RootPositionErrorOfModesAndBestOfN) {
+  const Clip c = spinning_clip(60, 0.1);
+  RootModes rm(c);
+  EvalOptions opt;
+  opt.steps = 4;
+  opt.best_of = {1, 2, 3};
+  opt.root_position = true;
+  MetricTable table;
+  evaluate_windows({&c}, {{0, 9, "spin"}, {0, 30, "spin"}}, {&rm}, opt, &table);
+  const auto A = MetricTable::Average::kOverActions;
+  for (int t = 1; t <= 4; ++t) {
+    EXPECT_NEAR(table.value("roots_mean", "spin", "root_error_m", t, A),
+                std::sqrt(0.015 * t * 0.015 * t + 0.1 * 0.1 + 0.02 * 0.02), 1e-12);
+    EXPECT_NEAR(table.value("mlmode", "spin", "root_error_m", t, A), 0.2, 1e-12);  // A
+    EXPECT_NEAR(table.value("bo1", "spin", "root_error_m", t, A), 0.2, 1e-12);
+    // Of A and B, B's time-averaged root error (0.05 x 2.5 = 0.125) is lower than A's 0.2, so
+    // B's per-step errors are reported, also at step 4 where they equal A's.
+    EXPECT_NEAR(table.value("bo2", "spin", "root_error_m", t, A), 0.05 * t, 1e-12);
+    // C (0.1 at every step) beats B once it is among the candidates.
+    EXPECT_NEAR(table.value("bo3", "spin", "root_error_m", t, A), 0.1, 1e-12);
+    // Chosen separately per metric: best-of-2 rotations are A's, the truth.
+    EXPECT_NEAR(table.value("bo2", "spin", "mae_l2", t, A), 0.0, 1e-12);
+    EXPECT_NEAR(table.value("bo3", "spin", "mae_l2", t, A), 0.0, 1e-12);
+  }
 }
 
 TEST(Evaluator, RefusesWindowsOutsideTheClip) {

@@ -235,6 +235,90 @@ TEST(MotronForecaster, BestOfNInTheEvaluator) {
   EXPECT_NE(mae(f.point), mae(f.modes[by_pi[0]]));
 }
 
+// The root position error of a position model (spec 13, dynamic root as the simulator model),
+// one window through the evaluator against the mixture's root components scored here: the mode
+// means are mu^p_t = p_{H-1} + sum_{tau<=t} m_tau (spec 13.3), W-Mean is sum_k pi_k mu^p_k (spec
+// 13.4's mixture mean), ML-mode the most probable mode, best-of-N the mode of the N most probable
+// with the lowest time-averaged root error.
+TEST(MotronForecaster, RootPositionErrorInTheEvaluator) {
+  ModelConfig cfg = tiny_config(5);
+  cfg.position = true;
+  const Skeleton skel = h36m_skeleton(true);
+  Model<float> model(net_shape(cfg, skel));
+  init_model(model, 31);
+  Clip clip = wave_clip(60);
+  clip.skeleton = skel;
+  for (int f = 0; f < 60; ++f)
+    clip.root_translation[f] = Vec3d(0.04 * f, 0.3 * std::sin(0.2 * f), 0.9);
+  const MotronPoseForecaster motron(model, skel, cfg.history, cfg.horizon);
+  ASSERT_TRUE(motron.predicts_root_position());
+  const int present = 20, T = cfg.horizon, Z = cfg.latent;
+  EvalOptions opt;
+  opt.steps = T;
+  opt.root_position = true;
+  MetricTable table;
+  evaluate_windows({&clip}, {{0, present, "wave"}}, {&motron}, opt, &table);
+
+  const PoseSequence hist = slice_clip(clip, present - cfg.history + 1, cfg.history);
+  const PoseSequence truth = slice_clip(clip, present + 1, T);
+  const MotronMixture mx = motron.mixture(hist, T);
+  ASSERT_TRUE(mx.position);
+  std::vector<Vec3d> mode_root(size_t(T) * Z);  // [t][k]
+  for (int k = 0; k < Z; ++k) {
+    Vec3d p = hist.root_translation.back();
+    for (int t = 0; t < T; ++t) {
+      p += mx.m[size_t(t) * Z + k];
+      mode_root[size_t(t) * Z + k] = p;
+      ASSERT_NEAR((mx.mu_p[size_t(t) * Z + k] - p).norm(), 0.0, 1e-5) << t << " " << k;
+    }
+  }
+  auto err = [&](int k) {  // mode k's per-step error
+    std::vector<double> e(T);
+    for (int t = 0; t < T; ++t)
+      e[t] = (mx.mu_p[size_t(t) * Z + k] - truth.root_translation[t]).norm();
+    return e;
+  };
+  std::vector<double> wmean(T);
+  for (int t = 0; t < T; ++t) {
+    Vec3d mean = Vec3d::Zero();
+    for (int k = 0; k < Z; ++k) mean += mx.pi[k] * mx.mu_p[size_t(t) * Z + k];
+    wmean[t] = (mean - truth.root_translation[t]).norm();
+  }
+  std::vector<int> by_pi(Z);
+  std::iota(by_pi.begin(), by_pi.end(), 0);
+  std::stable_sort(by_pi.begin(), by_pi.end(), [&](int a, int b) { return mx.pi[a] > mx.pi[b]; });
+  auto best_of = [&](int n) {
+    std::vector<double> best;
+    double best_mean = 1e300;
+    for (int i = 0; i < n; ++i) {
+      const std::vector<double> e = err(by_pi[i]);
+      const double m = std::accumulate(e.begin(), e.end(), 0.0) / T;
+      if (m < best_mean) best_mean = m, best = e;
+    }
+    return best;
+  };
+  const auto A = MetricTable::Average::kOverActions;
+  const std::vector<std::pair<std::string, std::vector<double>>> expect = {
+      {"wmean", wmean}, {"mlmode", err(by_pi[0])}, {"bo3", best_of(3)}, {"bo5", best_of(5)}};
+  for (const auto& [method, e] : expect)
+    for (int t = 1; t <= T; ++t)
+      EXPECT_NEAR(table.value(method, "wave", "root_error_m", t, A), e[t - 1], 1e-9)
+          << method << " step " << t;
+  EXPECT_NE(wmean, err(by_pi[0]));  // five random modes: not one number
+
+  // A model without the branch holds the root: no root rows, even when asked for.
+  const ModelConfig plain = tiny_config(3);
+  const MotronPoseForecaster held(tiny_model(plain, 5), h36m_skeleton(), plain.history,
+                                  plain.horizon);
+  EXPECT_FALSE(held.predicts_root_position());
+  Clip static_root = clip;
+  static_root.skeleton = h36m_skeleton();
+  MetricTable none;
+  evaluate_windows({&static_root}, {{0, present, "wave"}}, {&held}, opt, &none);
+  EXPECT_TRUE(std::isnan(none.value("wmean", "wave", "root_error_m", 1, A)));
+  EXPECT_FALSE(std::isnan(none.value("wmean", "wave", "mae_l2", 1, A)));
+}
+
 TEST(MotronForecaster, CheckpointRoundTrip) {
   const ModelConfig cfg = tiny_config(3);
   const Model<float> model = tiny_model(cfg, 3);

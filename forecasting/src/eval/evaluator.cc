@@ -35,6 +35,17 @@ PointErrors point_errors(const Skeleton& skel, const PoseSequence& prediction,
   return e;
 }
 
+std::vector<double> root_position_errors(const PoseSequence& prediction,
+                                         const PoseSequence& truth) {
+  const int T = truth.frames();
+  if (prediction.frames() < T)
+    throw Error("root_position_errors: the prediction is shorter than the truth");
+  std::vector<double> e(T);
+  for (int t = 0; t < T; ++t)
+    e[t] = (prediction.root_translation[t] - truth.root_translation[t]).norm();
+  return e;
+}
+
 namespace {
 
 // Root-relative positions of the chosen joints, one row per step.
@@ -98,28 +109,39 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
     for (const PoseForecaster* f : forecasters) {
       const int H = f->history_frames();
       const Forecast fc = f->predict(slice_clip(clip, win.present - H + 1, H), T);
+      const bool root = options.root_position && f->predicts_root_position();
       const PointErrors pe = point_errors(skel, fc.point, truth);
       table->add(f->point_method(), win.action, "mae_l2", pe.mae_l2);
       table->add(f->point_method(), win.action, "mpjpe_mm", pe.mpjpe_mm);
+      if (root)
+        table->add(f->point_method(), win.action, "root_error_m",
+                   root_position_errors(fc.point, truth));
       if (!fc.modes.empty()) {
         if (fc.mode_weights.size() != fc.modes.size())
           throw Error(f->name() + ": one weight per mode expected");
         const std::vector<int> top = top_modes(fc.mode_weights, std::max(max_best_of, 1));
-        std::vector<std::vector<double>> mae, mpj;
+        std::vector<std::vector<double>> mae, mpj, rpe;
         for (int k : top) {
           const PointErrors e = point_errors(skel, fc.modes[k], truth);
           mae.push_back(e.mae_l2);
           mpj.push_back(e.mpjpe_mm);
+          if (root) rpe.push_back(root_position_errors(fc.modes[k], truth));
         }
         table->add("mlmode", win.action, "mae_l2", mae[0]);
         table->add("mlmode", win.action, "mpjpe_mm", mpj[0]);
+        if (root) table->add("mlmode", win.action, "root_error_m", rpe[0]);
         for (int n : options.best_of) {
+          // Per metric, the mode of the n likeliest with the lowest time-averaged error.
           const size_t keep = std::min(size_t(std::max(n, 1)), top.size());
           const std::vector<std::vector<double>> a(mae.begin(), mae.begin() + keep);
           const std::vector<std::vector<double>> b(mpj.begin(), mpj.begin() + keep);
           const std::string method = "bo" + std::to_string(n);
           table->add(method, win.action, "mae_l2", a[best_candidate(a)]);
           table->add(method, win.action, "mpjpe_mm", b[best_candidate(b)]);
+          if (root) {
+            const std::vector<std::vector<double>> c(rpe.begin(), rpe.begin() + keep);
+            table->add(method, win.action, "root_error_m", c[best_candidate(c)]);
+          }
         }
       }
       if (fc.distribution) {

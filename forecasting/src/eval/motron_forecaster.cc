@@ -285,6 +285,10 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
   }
 }
 
+bool MotronPoseForecaster::predicts_root_position() const {
+  return impl_->model.shape.position;
+}
+
 void MotronPoseForecaster::set_sign_rule(SignRule rule) {
   impl_->sign_rule = rule;
 }

@@ -5,8 +5,12 @@
 //   mlmode, bo<N>         mae_l2, mpjpe_mm                (forecasters that return modes)
 //   <name>                nll                             (forecasters with a distribution)
 //   <name>                kde_nll, apd, ade, fde          (with samples > 0)
+//   <point_method>, mlmode, bo<N>   root_error_m          (with root_position, forecasters that
+//                                                          predict the root position)
 // Static joints of every prediction (points, modes, samples) are set to the identity first;
-// the ground truth is the raw clip. Distances are in mm for mpjpe_mm and metres for apd/ade/fde.
+// the ground truth is the raw clip. Distances are in mm for mpjpe_mm and metres for apd/ade/fde
+// and root_error_m. For the baselines, zero_velocity's root_error_m is the "hold still" root and
+// constant_velocity's the root continued at its last velocity.
 #pragma once
 
 #include <cstdint>
@@ -27,6 +31,10 @@ struct EvalOptions {
   std::vector<int> best_of = {3, 5};
   // Joints whose positions enter kde_nll/apd/ade/fde; empty = movable_joints(skeleton).
   std::vector<int> sample_joints;
+  // Score root_error_m for every forecaster whose predicts_root_position() is true. Off by
+  // default: on data without a root trajectory (or for a model that holds the root) the
+  // baselines' root error says nothing about the model.
+  bool root_position = false;
 };
 
 // Called after each window with (windows done, total).
@@ -45,6 +53,10 @@ struct PointErrors {
 };
 PointErrors point_errors(const Skeleton& skel, const PoseSequence& prediction,
                          const PoseSequence& truth);
+
+// Per-step root position error: the Euclidean distance between predicted and true root
+// positions (world frame, the clip's units: metres), one value per step of the truth.
+std::vector<double> root_position_errors(const PoseSequence& prediction, const PoseSequence& truth);
 
 // The seed for window i: a splitmix64 mix of (seed, i), so windows are independent and a run is
 // reproducible regardless of evaluation order.

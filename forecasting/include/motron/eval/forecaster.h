@@ -68,6 +68,10 @@ class PoseForecaster {
   // Method name of the point estimate ("zero_velocity", "wmean").
   virtual std::string point_method() const { return name(); }
   virtual int history_frames() const = 0;
+  // Whether the point estimate and modes carry a forecast of the root position (the baselines,
+  // Motron with the position branch of spec 13) rather than the last observed one held or none;
+  // the evaluator scores root_error_m only for these.
+  virtual bool predicts_root_position() const { return false; }
   // Predicts `steps` poses after the history's last frame. history.frames() == history_frames().
   virtual Forecast predict(const PoseSequence& history, int steps) const = 0;
   // The same into `out`, reusing its storage: forecasters that override it (Motron, the

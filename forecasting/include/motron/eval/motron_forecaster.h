@@ -60,6 +60,8 @@ class MotronPoseForecaster : public PoseForecaster {
   std::string name() const override { return "motron"; }
   std::string point_method() const override { return "wmean"; }
   int history_frames() const override { return history_; }
+  // True for models with the position branch (spec 13); without it the root is held.
+  bool predicts_root_position() const override;
   // Point = W-Mean, modes = component means with pi, distribution = NLL and sampling (spec 5.2,
   // one k per sample shared by rotations and position, decision 13.9.6). Not thread-safe.
   Forecast predict(const PoseSequence& history, int steps) const override;

@@ -42,7 +42,7 @@ motron_add_test(test_training_batch
   LIBS motron_forecasting)
 
 motron_add_test(test_training_run
-  SOURCES training/test_train_run.cc
+  SOURCES training/test_train_run.cc training/test_lr_schedule.cc
   LIBS motron_cli_train)
 add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
 

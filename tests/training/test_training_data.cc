@@ -33,6 +33,36 @@ TEST(TrainingData, FolderScanTakesClipFilesOnly) {
   EXPECT_THROW(list_clip_files({dir + "/missing"}), Error);
 }
 
+TEST(TrainingData, ExcludedFilesAndFoldersAreLeftOut) {
+  const std::string dir = test::scratch_dir("training_data_exclude");
+  for (const char* f : {"a.bvh", "b.bvh", "sub/c.bvh", "sub/d.bvh"}) {
+    std::filesystem::create_directories(std::filesystem::path(dir + "/" + f).parent_path());
+    std::ofstream(dir + "/" + f) << "x";
+  }
+  int excluded = -1;
+  // A file named through another spelling of its path, and a whole folder.
+  const std::vector<std::string> files =
+      list_clip_files({dir}, {dir + "/sub/../b.bvh", dir + "/sub"}, &excluded);
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(std::filesystem::path(files[0]).filename(), "a.bvh");
+  EXPECT_EQ(excluded, 3);
+  // A folder name that is only a prefix of another ("su" of "sub") excludes nothing.
+  EXPECT_EQ(list_clip_files({dir}, {dir + "/su"}).size(), 4u);
+}
+
+TEST(TrainingData, OtherSkeletonsAreSkippedOnRequest) {
+  // The shipped set-2 walk clip has the 21-joint rig, the set-1 bow clip a 26-joint one.
+  const std::string walk = test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz");
+  const Skeleton skel = import_clip(walk).skeleton;
+  DataReport r;
+  const SequenceSet s = load_training_sequences({walk, kBow}, skel, 25.0, false, 1, &r, {}, true);
+  EXPECT_EQ(r.files, 2);
+  EXPECT_EQ(r.skipped, 1);
+  ASSERT_EQ(s.sequences.size(), 1u);
+  EXPECT_NE(s.sequences[0].name.find("dataset-2_walk"), std::string::npos);
+  EXPECT_THROW(load_training_sequences({walk, kBow}, skel, 25.0, false, 1), Error);
+}
+
 TEST(TrainingData, BandaiIsResampledToOneSequencePlusMirror) {
   const Clip bow = import_clip(kBow);
   ModelConfig m;

@@ -2,7 +2,10 @@
 //
 // Scores Motron (W-Mean, ML-mode, best-of-3/5, NLL and, with --samples, KDE-NLL/APD/ADE/FDE) and
 // the zero-velocity and constant-velocity baselines on the test windows of a protocol (spec 8),
-// prints per-action tables and writes metrics.csv / metrics.json (long form) into --out.
+// prints per-action tables and writes metrics.csv / metrics.json (long form) into --out. For a
+// model with the position branch (and without a checkpoint) it also scores the root position
+// error root_error_m of W-Mean, ML-mode, best-of-N and the baselines (zero velocity = the root
+// holds still, constant velocity = the root moves on at its last velocity).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,6 +64,9 @@ const char* metric_label(const std::string& m) {
   if (m == "apd") return "APD (m)";
   if (m == "ade") return "ADE (m)";
   if (m == "fde") return "FDE (m)";
+  if (m == "root_error_m")
+    return "Root position error (m, world; zero_velocity = hold still, constant_velocity = last "
+           "velocity)";
   return "";
 }
 
@@ -147,6 +153,10 @@ void run_evaluate(const EvaluateArgs& a) {
   opt.steps = horizon;
   opt.samples = a.samples;
   opt.seed = a.seed;
+  // The root position error is the position branch's metric: scored when the model has one
+  // (the baselines alongside, on the same windows), and for the baselines alone without a
+  // checkpoint. A model without the branch holds the root, which is the hold-still baseline.
+  opt.root_position = ckpt ? ckpt->model.position : true;
   MetricTable table;
   const size_t total = data.windows.size();
   const bool tty = isatty(2);
@@ -185,7 +195,9 @@ void run_evaluate(const EvaluateArgs& a) {
 
 void add_evaluate_verb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
-      "evaluate", "Score Motron and baselines on test windows (MAE-L2, MPJPE, NLL, KDE-NLL, ...)");
+      "evaluate",
+      "Score Motron and baselines on test windows (MAE-L2, MPJPE, NLL, KDE-NLL, ..., and the root "
+      "position error of position models)");
   auto a = std::make_shared<EvaluateArgs>();
   cmd->add_option("--checkpoint", a->checkpoint, "Motron checkpoint");
   cmd->add_option("--data", a->data,

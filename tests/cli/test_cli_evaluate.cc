@@ -50,6 +50,22 @@ std::string write_spin_clip(const std::string& dir) {
   return path;
 }
 
+// The same skeleton walking: the root moves 0.05 m per frame ((0.03, 0.04, 0) m) while
+// RightUpLeg turns as in the spin clip.
+std::string write_walk_clip(const std::string& dir) {
+  Clip c;
+  c.skeleton = h36m_skeleton();
+  c.fps = 25;
+  c.resize(60);
+  for (int f = 0; f < 60; ++f) {
+    c.rotation(f, 1) = quat_axis_angle<double>(Vec3d::UnitZ(), 0.1 * f);
+    c.root_translation[f] = Vec3d(0.03 * f, 0.04 * f, 0.9);
+  }
+  const std::string path = dir + "/walk_1.mclip";
+  save_clip(c, path);
+  return path;
+}
+
 TEST(CliEvaluate, BaselinesOnAWindowsCsv) {
   MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_csv");
@@ -133,6 +149,9 @@ TEST(CliEvaluate, MotronCheckpointAndForecast) {
     EXPECT_NEAR(csv_value(csv, row), nll[t], 1e-7 * std::abs(nll[t]) + 1e-7) << row;
   }
 
+  // A model without the position branch holds the root: no root position rows at all.
+  EXPECT_EQ(csv.find(",root_error_m,"), std::string::npos) << csv;
+
   const CliRun f = run_cli("forecast --checkpoint " + ckpt + " --clip " + clip +
                            " --frame 10 --out " + dir + "/f.json");
   ASSERT_EQ(f.status, 0) << f.out;
@@ -144,6 +163,80 @@ TEST(CliEvaluate, MotronCheckpointAndForecast) {
   const CliRun bad = run_cli("forecast --checkpoint " + ckpt + " --clip " + clip + " --frame 2");
   EXPECT_EQ(bad.status, 2) << bad.out;
   EXPECT_NE(bad.out.find("--frame 2"), std::string::npos) << bad.out;
+}
+
+TEST(CliEvaluate, RootPositionErrorOfTheBaselines) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = scratch_dir("cli_evaluate_root_baselines");
+  write_walk_clip(dir);
+  const CliRun r =
+      run_cli("evaluate --baselines-only --data " + dir +
+              " --protocol stride:20 --history 10 --horizon-ms 200 --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("Root position error (m"), std::string::npos) << r.out;
+  const std::string csv = read_file(dir + "/out/metrics.csv");
+  // Windows at 0, 20, 40 (10 + 5 frames each fit into 60). Hold still falls 0.05 m behind per
+  // step; the last velocity is the true one.
+  for (int t = 1; t <= 5; ++t) {
+    const std::string ms = std::to_string(40 * t);
+    EXPECT_NEAR(csv_value(csv, "zero_velocity,walk," + ms + ",root_error_m,"), 0.05 * t, 1e-9)
+        << ms;
+    EXPECT_NEAR(csv_value(csv, "constant_velocity,average," + ms + ",root_error_m,"), 0.0, 1e-9)
+        << ms;
+    EXPECT_EQ(csv_windows(csv, "zero_velocity,average," + ms + ",root_error_m,"), 3) << ms;
+  }
+}
+
+TEST(CliEvaluate, PositionModelReportsTheRootError) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = scratch_dir("cli_evaluate_root_motron");
+  const std::string clip = write_walk_clip(dir);
+  ModelConfig cfg;
+  cfg.history = 6;
+  cfg.horizon = 5;
+  cfg.latent = 5;
+  cfg.position = true;
+  cfg.encoder_hidden = cfg.bottleneck = cfg.decoder_hidden = cfg.output_size = 8;
+  Model<float> model(net_shape(cfg, h36m_skeleton()));
+  init_model(model, 8);
+  Checkpoint ck;
+  ck.model = cfg;
+  ck.skeleton = h36m_skeleton();
+  ck.params = params_to_blocks(model);
+  const std::string ckpt = dir + "/tiny_position.ckpt";
+  save_checkpoint(ckpt, ck);
+  const CliRun r = run_cli("evaluate --checkpoint " + ckpt + " --data " + dir +
+                           " --protocol stride:10 --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string csv = read_file(dir + "/out/metrics.csv");
+  for (const char* row :
+       {"wmean,walk,40,root_error_m,", "mlmode,walk,200,root_error_m,",
+        "bo3,average,80,root_error_m,", "bo5,walk,120,root_error_m,",
+        "zero_velocity,walk,40,root_error_m,", "constant_velocity,walk,200,root_error_m,"}) {
+    EXPECT_GT(csv_value(csv, row), -1e8) << row;
+    EXPECT_EQ(csv_windows(csv, row), 5) << row;
+  }
+  EXPECT_NEAR(csv_value(csv, "zero_velocity,walk,200,root_error_m,"), 0.25, 1e-9);
+  EXPECT_NEAR(csv_value(csv, "constant_velocity,walk,200,root_error_m,"), 0.0, 1e-9);
+  // W-Mean: the distance of the forecast's probability-weighted root from the truth, averaged
+  // over the five windows, as the library's forecast gives it.
+  const Clip back = load_clip(clip);
+  const MotronPoseForecaster motron(model, back.skeleton, cfg.history, cfg.horizon);
+  std::vector<double> expect(cfg.horizon, 0.0);
+  for (int start = 0; start <= 40; start += 10) {
+    const Forecast fc = motron.predict(slice_clip(back, start, cfg.history), cfg.horizon);
+    const PoseSequence truth = slice_clip(back, start + cfg.history, cfg.horizon);
+    for (int t = 0; t < cfg.horizon; ++t) {
+      Vec3d mean = Vec3d::Zero();
+      for (size_t k = 0; k < fc.modes.size(); ++k)
+        mean += fc.mode_weights[k] * fc.modes[k].root_translation[t];
+      expect[t] += (mean - truth.root_translation[t]).norm() / 5;
+    }
+  }
+  for (int t = 0; t < cfg.horizon; ++t) {
+    const std::string row = "wmean,walk," + std::to_string(40 * (t + 1)) + ",root_error_m,";
+    EXPECT_NEAR(csv_value(csv, row), expect[t], 1e-7 * expect[t] + 1e-9) << row;
+  }
 }
 
 // numpy's legacy RandomState(seed).randint(low, high) (spec 8 and 12.6), written out here

@@ -7,11 +7,11 @@
 #include <iostream>
 #include <string>
 
-#include "motron/scenarios/config_yaml.h"
 #include "motron/model/checkpoint.h"
 #include "motron/model/config_fields.h"
 #include "motron/model/model_setup.h"
 #include "motron/model/params.h"
+#include "motron/scenarios/config_yaml.h"
 #include "train_run.h"
 #include "verbs.h"
 
@@ -96,7 +96,11 @@ void add_model_info_verb(CLI::App& app) {
   cmd->callback([path] {
     if (is_checkpoint_file(*path)) {
       const Checkpoint c = load_checkpoint(*path);
-      std::cout << "checkpoint: " << *path << " (format version " << kCheckpointVersion << ")\n";
+      std::cout << "checkpoint: " << *path << " (format version " << c.format_version << ")\n";
+      std::cout << "iteration: "
+                << (c.iteration >= 0 ? std::to_string(c.iteration)
+                                     : std::string("unknown (a version-1 export)"))
+                << (c.has_training_state ? ", full training state\n" : ", inference only\n");
       if (c.has_training_state)
         std::cout << "training state: iteration " << c.training.iteration << ", best validation "
                   << (std::isnan(c.training.best_val_loss)

@@ -30,7 +30,7 @@ motron_add_test(test_training_adamw
   LIBS motron_forecasting)
 
 motron_add_test(test_training_checkpoint
-  SOURCES training/test_checkpoint.cc
+  SOURCES training/test_checkpoint.cc training/test_checkpoint_compat.cc
   LIBS motron_forecasting)
 
 motron_add_test(test_training_config_yaml
@@ -68,6 +68,10 @@ motron_add_test(test_metrics
     metrics/test_motron_forecaster.cc
   LIBS motron_forecasting)
 target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Runs motron-sim export-model and model-info on checkpoints of both format versions.
+motron_add_test(test_cli_export_model SOURCES cli/test_cli_export_model.cc LIBS motron_forecasting)
+add_dependencies(test_cli_export_model motron-sim)
 
 # Runs build-*/motron-sim evaluate and forecast.
 motron_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cc LIBS motron_sim)

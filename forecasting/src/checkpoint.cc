@@ -258,11 +258,16 @@ const TensorBlock* Checkpoint::find(const std::string& name) const {
 }
 
 void save_checkpoint(const std::string& path, const Checkpoint& ckpt) {
+  if (!ckpt.has_training_state && ckpt.iteration < -1)
+    throw file_error(path, 0,
+                     "checkpoint iteration " + std::to_string(ckpt.iteration) +
+                         " (expected -1 for unknown or a count)");
   Writer w;
   w.buf.insert(w.buf.end(), kCheckpointMagic, kCheckpointMagic + 8);
   w.u32(kCheckpointVersion);
   w.u32(ckpt.has_training_state ? kFlagTrainingState : 0u);
   w.u64(0);  // total length, patched below
+  w.i64(ckpt.has_training_state ? ckpt.training.iteration : ckpt.iteration);  // since version 2
 
   ModelConfig model = ckpt.model;
   TrainConfig train = ckpt.train;
@@ -342,10 +347,10 @@ Checkpoint load_checkpoint(const std::string& path) {
   const uint32_t version = hr.u32();
   const uint32_t flags = hr.u32();
   const uint64_t total = hr.u64();
-  if (version != kCheckpointVersion)
+  if (version < 1 || version > kCheckpointVersion)
     throw file_error(path, 0,
                      "checkpoint format version " + std::to_string(version) +
-                         ", this build reads version " + std::to_string(kCheckpointVersion));
+                         ", this build reads versions 1 to " + std::to_string(kCheckpointVersion));
   if (total > size)
     throw file_error(path, 0,
                      "truncated checkpoint: " + std::to_string(size) + " of " +
@@ -367,8 +372,13 @@ Checkpoint load_checkpoint(const std::string& path) {
     throw file_error(path, 0, "checkpoint uses unknown flags " + std::to_string(flags));
 
   Checkpoint c;
+  c.format_version = version;
   Reader r(buf, size - 4, path);
   r.pos = kHeaderSize;
+  if (version >= 2) {
+    c.iteration = r.i64();
+    if (c.iteration < -1) r.corrupt("iteration " + std::to_string(c.iteration));
+  }
   read_fields(r, model_config_fields(c.model), "model", path);
   read_fields(r, train_config_fields(c.train), "train", path);
 
@@ -434,6 +444,10 @@ Checkpoint load_checkpoint(const std::string& path) {
     if (t.optimizer.m.size() != np || t.optimizer.v.size() != np ||
         (!t.optimizer.v_max.empty() && t.optimizer.v_max.size() != np))
       r.corrupt("optimiser state does not match the parameter count");
+    if (version == 1) c.iteration = t.iteration;
+    if (c.iteration != t.iteration)
+      r.corrupt("iteration " + std::to_string(c.iteration) + " differs from the training state's " +
+                std::to_string(t.iteration));
   }
   if (r.pos != size - 4) r.corrupt("unexpected data after the last record");
   return c;

@@ -169,11 +169,15 @@ TEST(Checkpoint, OtherVersionAndOtherMagicAreRefused) {
   const std::string p = test::scratch_dir("checkpoint_version") + "/c.bin";
   save_checkpoint(p, sample_checkpoint());
   std::vector<uint8_t> b = read_bytes(p);
-  std::vector<uint8_t> v2 = b;
-  v2[8] = 2;  // version field, little-endian
-  write_bytes(p, v2);
+  std::vector<uint8_t> v3 = b;
+  v3[8] = kCheckpointVersion + 1;  // version field, little-endian
+  write_bytes(p, v3);
   std::string e = load_error(p);
-  EXPECT_NE(e.find("version 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("version " + std::to_string(kCheckpointVersion + 1)), std::string::npos) << e;
+  std::vector<uint8_t> v0 = b;
+  v0[8] = 0;
+  write_bytes(p, v0);
+  EXPECT_NE(load_error(p).find("version 0"), std::string::npos);
   EXPECT_NE(e.find(p), std::string::npos) << e;
   std::vector<uint8_t> m = b;
   m[0] = 'X';

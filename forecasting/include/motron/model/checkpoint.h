@@ -19,7 +19,8 @@
 namespace motron {
 
 constexpr char kCheckpointMagic[8] = {'M', 'O', 'T', 'R', 'O', 'N', 'C', 'K'};
-constexpr uint32_t kCheckpointVersion = 1;
+// Version written; load_checkpoint also reads version 1 (no top-level iteration).
+constexpr uint32_t kCheckpointVersion = 2;
 
 // One named parameter tensor, row-major float32.
 struct TensorBlock {
@@ -42,6 +43,11 @@ struct TrainingState {
 };
 
 struct Checkpoint {
+  // Completed training iterations when the checkpoint was taken, also for inference-only
+  // exports (train --init-from continues the schedule from it); -1 if unknown (a version-1
+  // export). With a training state the file records training.iteration, whatever this holds.
+  int64_t iteration = -1;
+  uint32_t format_version = kCheckpointVersion;  // the version load_checkpoint read
   ModelConfig model;
   TrainConfig train;
   Skeleton skeleton;

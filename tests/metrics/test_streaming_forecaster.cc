@@ -190,6 +190,38 @@ TEST(StreamingForecaster, DroppedFramesHoldTheLastObservation) {
                Error);
 }
 
+TEST(StreamingForecaster, DroppedFrameLeavesTheLastQuerysVisibilityAlone) {
+  // history_visibility() is the mask of the last query's history until the next query, even when
+  // a frame is dropped in between; the next query repeats the held frame's mask.
+  const Clip clip = moving_clip(20, 25);
+  const ZeroVelocityForecaster zv;
+  const int J = clip.num_joints(), H = 5, blink = 5;
+  StreamingForecaster s(&zv, J, 25, H, 2, OccludedInput::kIdentity);
+  std::vector<uint8_t> vis = all_visible(J);
+  for (int f = 0; f <= 5; ++f) {
+    vis[blink] = f >= 3;  // hidden in frames 0..2: the oldest of the history (frame 1) too
+    vis[0] = f != 5;      // the root hidden in the newest frame only
+    s.observe(f / 25.0, &clip.rotations[size_t(f) * J], clip.root_translation[f], vis.data());
+  }
+  s.query(1);
+  const std::vector<uint8_t> before = s.history_visibility();
+  ASSERT_EQ(before[size_t(blink)], 0);          // frame 1, oldest
+  ASSERT_EQ(before[size_t(4) * J + blink], 1);  // frame 5, newest
+  ASSERT_EQ(before[0], 1);
+  ASSERT_EQ(before[size_t(4) * J], 0);
+  s.observe_dropped(6 / 25.0);
+  EXPECT_EQ(s.history_visibility(), before);
+  s.query(1);
+  // Frames 2..5 and frame 5 held: the oldest is frame 2 (joint hidden), the newest two frame 5.
+  const std::vector<uint8_t>& after = s.history_visibility();
+  EXPECT_EQ(after[size_t(blink)], 0);
+  for (int k : {3, 4}) {
+    EXPECT_EQ(after[size_t(k) * J + blink], 1) << k;
+    EXPECT_EQ(after[size_t(k) * J], 0) << k;
+    for (int j = 0; j < J; ++j) EXPECT_EQ(s.history().pose(k)[j], s.history().pose(3)[j]);
+  }
+}
+
 TEST(StreamingForecaster, RefusesBadUse) {
   const ConstantVelocityForecaster cv;
   const int J = 32;

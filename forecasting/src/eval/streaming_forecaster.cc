@@ -32,6 +32,7 @@ StreamingForecaster::StreamingForecaster(const PoseForecaster* forecaster, int j
   prev_q_.assign(size_t(J_), quat_identity<double>());
   cur_q_ = interp_q_ = last_visible_q_ = prev_q_;
   prev_vis_.assign(size_t(J_), 0);
+  dropped_vis_.assign(size_t(J_), 0);
   hist_.resize(H_, J_);
   hist_visible_.assign(size_t(H_) * J_, 0);
   result_.step_s = 1.0 / fps_;
@@ -108,10 +109,9 @@ void StreamingForecaster::observe_dropped(double t) {
   // joints are taken as they are, occluded ones replaced again), so the mask is kept too.
   std::copy(prev_q_.begin(), prev_q_.end(), interp_q_.begin());
   const Vec3d p = prev_p_;
-  // observe() writes prev_*; feed it copies.
-  std::vector<uint8_t>& vis = hist_visible_;  // scratch of at least J entries, rebuilt by query
-  std::copy(prev_vis_.begin(), prev_vis_.end(), vis.begin());
-  observe(t, interp_q_.data(), p, vis.data());
+  // observe() writes prev_*; feed it copies (interp_q_ is only written once the copy is read).
+  std::copy(prev_vis_.begin(), prev_vis_.end(), dropped_vis_.begin());
+  observe(t, interp_q_.data(), p, dropped_vis_.data());
 }
 
 void StreamingForecaster::assemble_history() {

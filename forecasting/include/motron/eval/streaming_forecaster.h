@@ -83,6 +83,8 @@ class StreamingForecaster {
   double prev_t_ = 0;
   std::vector<Quatd> prev_q_, cur_q_, interp_q_, last_visible_q_;
   std::vector<uint8_t> prev_vis_;
+  // observe_dropped's copy of prev_vis_ (observe() overwrites prev_vis_ while reading it).
+  std::vector<uint8_t> dropped_vis_;
   Vec3d prev_p_ = Vec3d::Zero(), last_visible_p_ = Vec3d::Zero();
   PoseSequence hist_;
   std::vector<uint8_t> hist_visible_;

@@ -84,7 +84,7 @@ def main():
     ap.add_argument("--bandai")
     ap.add_argument("--train-log")
     ap.add_argument("--curve-csv")
-    ap.add_argument("--curve-png")
+    ap.add_argument("--curve-svg", help="the training-curve plot (SVG, drawn by results.sh with gnuplot) to link")
     ap.add_argument("--out", required=True)
     ap.add_argument("--header", default="")
     a = ap.parse_args()
@@ -136,7 +136,7 @@ def main():
         md += ["## Training curve", "",
                f"Loss and validation loss per logged iteration: [{os.path.basename(a.curve_csv)}]"
                f"({os.path.basename(a.curve_csv)}) ({len(pts)} points)" +
-               (f", plotted in [{os.path.basename(a.curve_png)}]({os.path.basename(a.curve_png)})." if a.curve_png else "."), ""]
+               (f", plotted in [{os.path.basename(a.curve_svg)}]({os.path.basename(a.curve_svg)})." if a.curve_svg else "."), ""]
     with open(a.out + ".tmp", "w") as f:
         f.write("\n".join(md) + "\n")
     os.replace(a.out + ".tmp", a.out)

@@ -15,7 +15,9 @@ namespace motron {
 
 namespace {
 
-long line_of(const YAML::Node& n) { return scenarios::yaml_line(n); }
+long line_of(const YAML::Node& n) {
+  return scenarios::yaml_line(n);
+}
 
 const char* kind_name(ConfigField::Kind k) {
   switch (k) {
@@ -90,6 +92,13 @@ void set_field(const ConfigField& f, const YAML::Node& v, const std::string& sec
   }
 }
 
+// A section or field name. A key that is a list, a mapping or null (`[a]: 1`, `~: 1`) is refused
+// here; yaml-cpp's as<std::string>() would throw its own exception past the caller.
+std::string key_name(const YAML::Node& key, const std::string& path, const std::string& what) {
+  if (!key.IsScalar()) throw file_error(path, line_of(key), what + " must be a plain name");
+  return key.Scalar();
+}
+
 // Relative paths are taken relative to the configuration file's folder.
 std::string resolve(const std::string& p, const std::filesystem::path& base) {
   if (p.empty()) return p;
@@ -122,7 +131,7 @@ ConfigFile parse_config_yaml(const std::string& text, const std::string& path) {
   bool seen_model = false, seen_train = false;
 
   for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string section = it->first.as<std::string>();
+    const std::string section = key_name(it->first, path, "a section");
     std::vector<ConfigField> fields;
     if (section == "model") {
       fields = model_config_fields(cfg.model);
@@ -141,7 +150,7 @@ ConfigFile parse_config_yaml(const std::string& text, const std::string& path) {
       throw file_error(path, line_of(it->first), "section '" + section + "' must be a mapping");
     std::map<std::string, bool> present;
     for (auto kv = body.begin(); kv != body.end(); ++kv) {
-      const std::string key = kv->first.as<std::string>();
+      const std::string key = key_name(kv->first, path, "a field of section '" + section + "'");
       const ConfigField* f = nullptr;
       for (const ConfigField& c : fields)
         if (key == c.name) f = &c;

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "../test_util.h"
-#include "motron/scenarios/config_yaml.h"
 #include "motron/error.h"
+#include "motron/scenarios/config_yaml.h"
 
 namespace motron::cli {
 namespace {
@@ -86,6 +86,23 @@ TEST(ConfigYaml, WrongTypesAndSyntaxErrors) {
   EXPECT_NE(e.find("YAML"), std::string::npos) << e;
   e = error_of(std::string(kMinimal) + "  batch_size: 3\n  batch_size: 4\n");
   EXPECT_NE(e.find("repeated"), std::string::npos) << e;
+}
+
+// Found by fuzz/fuzz_config_yaml (docs/FUZZING.md): a key that is a list, a mapping or null
+// escaped as yaml-cpp's TypedBadConversion instead of a motron::Error.
+TEST(ConfigYaml, NonScalarKeysAreCleanErrors) {
+  std::string e = error_of("{[a]: 1}\n");
+  EXPECT_NE(e.find("cfg.yaml:1: a section must be a plain name"), std::string::npos) << e;
+  e = error_of("~: 1\n");
+  EXPECT_NE(e.find("a section must be a plain name"), std::string::npos) << e;
+  e = error_of("model:\n  ? [a, b]\n  : 1\ntrain: {}\n");
+  EXPECT_NE(e.find("cfg.yaml:2: a field of section 'model' must be a plain name"),
+            std::string::npos)
+      << e;
+  e = error_of(std::string(kMinimal) + "  {x: 1}: 2\n");
+  EXPECT_NE(e.find("cfg.yaml:8: a field of section 'train' must be a plain name"),
+            std::string::npos)
+      << e;
 }
 
 TEST(ConfigYaml, MissingFileIsAnError) {

@@ -27,5 +27,5 @@ motron_add_fuzzer(scenario_yaml motron_scenarios)
 motron_add_fuzzer(study_yaml motron_scenarios)
 
 add_executable(fuzz_make_seeds make_seeds.cc)
-target_link_libraries(fuzz_make_seeds PRIVATE motron_sim)
+target_link_libraries(fuzz_make_seeds PRIVATE motron_forecasting)
 add_dependencies(motron_fuzzers fuzz_make_seeds)

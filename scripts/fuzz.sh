@@ -14,6 +14,9 @@ shift || true
 ALL=(bvh h36m clip checkpoint config_yaml scenario_yaml study_yaml)
 HARNESSES=("${ALL[@]}")
 if [ $# -gt 0 ]; then HARNESSES=("$@"); fi
+for h in "${HARNESSES[@]}"; do
+  case " ${ALL[*]} " in *" $h "*) ;; *) echo "fuzz: unknown harness '$h' (known: ${ALL[*]})" >&2; exit 2 ;; esac
+done
 MAX_TIME="${FUZZ_MAX_TIME:-$(( RUNS / 20 + 120 ))}"
 TIMEOUT="${FUZZ_TIMEOUT:-10}"
 B=build-fuzz
@@ -32,17 +35,20 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-# Only the harnesses and the libraries they link (target motron_fuzzers), never two builds at once.
+# Only the chosen harnesses, the seed generator and the libraries they link; never two builds at
+# once (the shared lock).
 flock /tmp/motron-build.lock cmake -S . -B "$B" -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTRON_FUZZ=ON \
   -DMOTRON_BUILD_TESTS=OFF -DMOTRON_BUILD_BENCH=OFF > "$B.configure.log" 2>&1 ||
   { cat "$B.configure.log"; exit 1; }
-flock /tmp/motron-build.lock cmake --build "$B" -j"$(nproc)" --target motron_fuzzers
+targets=(fuzz_make_seeds)
+for h in "${HARNESSES[@]}"; do targets+=("fuzz_$h"); done
+flock /tmp/motron-build.lock cmake --build "$B" -j"$(nproc)" --target "${targets[@]}"
 
 # Seeds: committed text files, the project's example YAML files, binary files written by the
 # project's own writers (fuzz/make_seeds.cc). The working corpora grow in $B/corpus.
 rm -rf "$B/seeds"
-"$B/fuzz/fuzz_make_seeds" . "$B/seeds"
+"$B/fuzz/fuzz_make_seeds" "$B/seeds"
 mkdir -p "$B/seeds/config_yaml" "$B/seeds/scenario_yaml" "$B/seeds/study_yaml" "$B/artifacts" \
   "$B/logs"
 cp configs/*.yaml "$B/seeds/config_yaml/"

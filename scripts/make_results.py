@@ -3,11 +3,15 @@
 
 Usage (what scripts/results.sh runs):
   make_results.py --h36m-256 DIR --h36m-8 DIR [--sign-old DIR --sign-new DIR]
-                  [--bandai DIR] [--train-log LOG --curve-csv CSV] --out docs/RESULTS.md
+                  [--bandai DIR [--bandai-clips LIST]] [--train-log LOG --curve-csv CSV]
+                  --out docs/RESULTS.md
+--bandai-clips is a file with the simulator model's validation clips, one path a line (what
+scripts/val_clips.py prints from the config's train.val_data).
 Python 3 standard library only.
 """
 import argparse
 import csv
+import json
 import os
 import re
 import sys
@@ -36,7 +40,10 @@ def get(rows, method, action, h, metric):
     return None if v is None else v[0]
 
 
-def table(rows, metric, methods, actions, nd=3, ratio=True):
+def table(rows, metric, methods, actions, nd=3, ratio=True, labels=None,
+          ratio_label="W-Mean / zero velocity"):
+    """Methods by action; `labels` renames methods, the ratio row is W-Mean over zero velocity."""
+    labels = labels or {}
     out = ["| action | method | " + " | ".join(f"{h} ms" for h in HORIZONS) + " |",
            "|---|---|" + "---|" * len(HORIZONS)]
     for a in actions:
@@ -44,14 +51,96 @@ def table(rows, metric, methods, actions, nd=3, ratio=True):
             vals = [get(rows, m, a, h, metric) for h in HORIZONS]
             if all(v is None for v in vals):
                 continue
-            out.append(f"| {a} | {m} | " + " | ".join(fmt(v, nd) for v in vals) + " |")
+            out.append(f"| {a} | {labels.get(m, m)} | " + " | ".join(fmt(v, nd) for v in vals) + " |")
         if ratio:
             zv = [get(rows, "zero_velocity", a, h, metric) for h in HORIZONS]
             wm = [get(rows, "wmean", a, h, metric) for h in HORIZONS]
             if all(x is not None and y for x, y in zip(wm, zv)):
-                out.append(f"| {a} | W-Mean / zero velocity | " +
+                out.append(f"| {a} | {ratio_label} | " +
                            " | ".join(f"{x / y:.2f}" for x, y in zip(wm, zv)) + " |")
     return "\n".join(out)
+
+
+def average_table(rows, metric, methods, nd=3, ratios=()):
+    """The "average" action: one row per (method, label), then ratio rows (label, num, den)."""
+    out = ["| | " + " | ".join(f"{h} ms" for h in HORIZONS) + " |", "|---|" + "---|" * len(HORIZONS)]
+    for m, label in methods:
+        vals = [get(rows, m, "average", h, metric) for h in HORIZONS]
+        if not all(v is None for v in vals):
+            out.append(f"| {label} | " + " | ".join(fmt(v, nd) for v in vals) + " |")
+    for label, num, den in ratios:
+        a = [get(rows, num, "average", h, metric) for h in HORIZONS]
+        b = [get(rows, den, "average", h, metric) for h in HORIZONS]
+        out.append(f"| {label} | " + " | ".join(
+            "-" if x is None or y is None or abs(y) < 1e-9 else f"{x / y:.2f}"
+            for x, y in zip(a, b)) + " |")
+    return "\n".join(out)
+
+
+def info(d):
+    """The run's settings from metrics.json (protocol, windows, ...), {} without the file."""
+    try:
+        with open(os.path.join(d, "metrics.json")) as f:
+            return {k: v for k, v in json.load(f).items() if k != "rows"}
+    except (OSError, ValueError):
+        return {}
+
+
+# The simulator model's tables: the H3.6M section's (W-Mean, ML-mode, best-of-3/5 and zero
+# velocity on the same windows, the ratio at every horizon) plus the root position error.
+MODE_ROWS = [("wmean", "Motron W-Mean"), ("mlmode", "ML-Mode"), ("bo3", "best of 3 modes"),
+             ("bo5", "best of 5 modes")]
+ROOT_LABELS = {"wmean": "Motron W-Mean (pi-weighted mean of the modes' roots)",
+               "mlmode": "ML-Mode", "bo3": "best of 3 modes", "bo5": "best of 5 modes",
+               "zero_velocity": "hold still (zero velocity's root)",
+               "constant_velocity": "constant velocity (the last observed root velocity)"}
+
+
+def simulator_section(rb, run, clips):
+    md = ["## Simulator model (Bandai dataset 2), validation clips", ""]
+    n = run.get("windows", "?")
+    where = f"protocol `{run.get('protocol', '?')}`, {n} windows"
+    if clips:
+        names = ", ".join(f"`{os.path.basename(c)}`" for c in clips)
+        md += [f"models/motron_sim_bandai.ckpt on the {len(clips)} clip"
+               f"{'' if len(clips) == 1 else 's'} of `train.val_data` in "
+               f"configs/sim_bandai.yaml ({names}); {where}. \"average\" pools all windows; "
+               "every method is scored on the same windows.", ""]
+    else:
+        md += [f"models/motron_sim_bandai.ckpt on its validation clips; {where}. \"average\" "
+               "pools all windows; every method is scored on the same windows.", ""]
+    md += ["### Average over the validation windows, MAE-L2 (rad)", "",
+           average_table(rb, "mae_l2", MODE_ROWS + [("zero_velocity", "zero velocity"),
+                                                     ("constant_velocity", "constant velocity")],
+                         3, [("W-Mean / zero velocity", "wmean", "zero_velocity")]), ""]
+    md += ["### MPJPE (mm) and NLL, average", "",
+           table(rb, "mpjpe_mm", ["wmean", "mlmode", "bo3", "bo5", "zero_velocity",
+                                  "constant_velocity"], ["average"], 1), "",
+           table(rb, "nll", ["motron"], ["average"], 3, False), ""]
+    if any(k[3] == "root_error_m" for k in rb):
+        md += ["### Root position error (m), average", "",
+               "Euclidean distance of the predicted root position from the true one (world frame) "
+               "per horizon. Hold still keeps the root at its last observed position (the "
+               "zero-velocity baseline's root); constant velocity moves it on at its last observed "
+               "per-frame velocity (the constant-velocity baseline's root).", "",
+               average_table(rb, "root_error_m",
+                             [(m, ROOT_LABELS[m]) for m in ["wmean", "mlmode", "bo3", "bo5",
+                                                            "zero_velocity", "constant_velocity"]],
+                             3, [("W-Mean / hold still", "wmean", "zero_velocity"),
+                                 ("W-Mean / constant velocity", "wmean", "constant_velocity")]),
+               ""]
+    else:
+        md += ["(No root position error: this checkpoint has no position branch.)", ""]
+    acts = actions_of(rb)
+    md += ["### Per validation clip, MAE-L2", "",
+           table(rb, "mae_l2", ["wmean", "mlmode", "bo3", "bo5", "zero_velocity"], acts), ""]
+    if any(k[3] == "root_error_m" for k in rb):
+        short = {"zero_velocity": "hold still (zero_velocity)"}
+        md += ["### Per validation clip, root position error (m)", "",
+               table(rb, "root_error_m", ["wmean", "mlmode", "zero_velocity",
+                                          "constant_velocity"], acts, 3, True, short,
+                     "W-Mean / hold still"), ""]
+    return md
 
 
 def actions_of(rows):
@@ -82,6 +171,7 @@ def main():
     ap.add_argument("--sign-old")
     ap.add_argument("--sign-new")
     ap.add_argument("--bandai")
+    ap.add_argument("--bandai-clips")
     ap.add_argument("--train-log")
     ap.add_argument("--curve-csv")
     ap.add_argument("--curve-svg", help="the training-curve plot (SVG, drawn by results.sh with gnuplot) to link")
@@ -127,10 +217,11 @@ def main():
             md.append(f"| NLL, {label} | " + " | ".join(fmt(get(rows, 'motron', 'average', h, 'nll')) for h in HORIZONS) + " |")
         md.append("")
     if a.bandai:
-        rb = load(a.bandai)
-        md += ["## Simulator model (Bandai dataset 2), validation clips", "",
-               table(rb, "mpjpe_mm", ["wmean", "mlmode", "bo5", "zero_velocity", "constant_velocity"], ["average"], 1), "",
-               table(rb, "nll", ["motron"], ["average"], 3, False), ""]
+        clips = []
+        if a.bandai_clips:
+            with open(a.bandai_clips) as f:
+                clips = [line.strip() for line in f if line.strip()]
+        md += simulator_section(load(a.bandai), info(a.bandai), clips)
     if a.train_log and a.curve_csv:
         pts = curve(a.train_log, a.curve_csv)
         md += ["## Training curve", "",

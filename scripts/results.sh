@@ -3,7 +3,9 @@
 #   bash scripts/results.sh [H36M_DATA_DIR] [TRAIN_LOG]
 # Needs a built tree (./build/motron-sim), the Human3.6M S6 folder (default ../shared/data/h36m/S6)
 # and, for the sign-rule comparison, the shared iteration-12,000 export
-# (../shared/runs/h36m/best_export.ckpt). gnuplot (gnuplot-nox) draws the training curve.
+# (../shared/runs/h36m/best_export.ckpt). gnuplot (gnuplot-nox) draws the training curve. The
+# simulator model is scored on the validation clips listed in configs/sim_bandai.yaml
+# (train.val_data), with its root position error.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 S6="${1:-../shared/data/h36m/S6}"
@@ -19,14 +21,18 @@ if [ -f ../shared/runs/h36m/best_export.ckpt ]; then
   $B evaluate --checkpoint ../shared/runs/h36m/best_export.ckpt --data "$S6" --protocol h36m-256 --out "$OUT/sign_new" > /dev/null
   args+=(--sign-old "$OUT/sign_old" --sign-new "$OUT/sign_new")
 fi
-BVAL=../shared/data/bandai/set1/data
-if [ -d "$BVAL" ]; then
+# The simulator model on the validation clips of its config (train.val_data, files or folders),
+# linked into one folder for evaluate's stride protocol; skipped when the Bandai data is absent.
+BCFG=configs/sim_bandai.yaml
+if [ -d ../shared/data/bandai ]; then
+  python3 scripts/val_clips.py "$BCFG" > "$OUT/bandai_val.txt"
+  rm -rf "$OUT/bandai_val"
   mkdir -p "$OUT/bandai_val"
-  for f in walk_active_001 run_active_001 walk-back_active_001 dash_active_001; do
-    ln -sf "$(realpath "$BVAL/dataset-1_$f.bvh.gz")" "$OUT/bandai_val/"
-  done
-  $B evaluate --checkpoint models/motron_sim_bandai.ckpt --data "$OUT/bandai_val" --protocol stride:5 --out "$OUT/bandai" > /dev/null
-  args+=(--bandai "$OUT/bandai")
+  while IFS= read -r clip; do
+    ln -s "$clip" "$OUT/bandai_val/"
+  done < "$OUT/bandai_val.txt"
+  $B evaluate --checkpoint models/motron_sim_bandai.ckpt --data "$OUT/bandai_val" --protocol stride:5 --out "$OUT/bandai" > "$OUT/bandai.log"
+  args+=(--bandai "$OUT/bandai" --bandai-clips "$OUT/bandai_val.txt")
 fi
 if [ -n "$LOG" ]; then
   args+=(--train-log "$LOG" --curve-csv docs/training_curve_h36m.csv --curve-svg docs/training_curve_h36m.svg)

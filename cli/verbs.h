@@ -21,5 +21,6 @@ void add_convert_verb(CLI::App& app);     // verb_convert.cc
 void add_export_model_verb(CLI::App& app);  // verb_export_model.cc
 void add_run_verb(CLI::App& app);  // verb_run.cc: run and scenario-check
 void add_study_verbs(CLI::App& app);  // verb_study.cc: study, merge, report
+void add_augment_verb(CLI::App& app);  // verb_augment.cc
 
 }  // namespace motron::cli

@@ -35,3 +35,6 @@ target_sources(motron_forecasting PRIVATE
   src/eval/motron_forecaster.cc
   src/eval/streaming_forecaster.cc
 )
+
+# Stored visibility masks of augmented training sets (docs/augmentation.md).
+target_sources(motron_forecasting PRIVATE src/visibility_mask.cc)

@@ -30,6 +30,9 @@ add_library(motron_scenarios
   src/study_driver.cc
   src/report.cc
   src/report_plots.cc
+  src/augment_yaml.cc
+  src/augment_mask.cc
+  src/augment.cc
 )
 target_include_directories(motron_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_scenarios PUBLIC motron_sim motron_render motron_forecasting

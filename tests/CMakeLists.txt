@@ -41,6 +41,12 @@ motron_add_test(test_training_batch
   SOURCES training/test_training_batch.cc
   LIBS motron_forecasting)
 
+# Stored visibility masks (augmented sets, docs/augmentation.md): the mask file, the loader, the
+# sampler (bit-identical batches without masks).
+motron_add_test(test_training_masks
+  SOURCES training/test_training_masks.cc
+  LIBS motron_sim)
+
 motron_add_test(test_training_run
   SOURCES training/test_train_run.cc training/test_lr_schedule.cc
   LIBS motron_cli_train)

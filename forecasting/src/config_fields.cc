@@ -53,6 +53,8 @@ std::vector<ConfigField> train_config_fields(TrainConfig& c) {
        "random rotation about the vertical per window (spec 13.9.4)"},
       {"node_dropout", F::kDouble, &c.node_dropout, false,
        "occlusion probability per (batch element, node) (spec 12.4)"},
+      {"stored_masks", F::kString, &c.stored_masks, false,
+       "sequences with a stored mask (augmented sets): replace, add or ignore random dropout"},
       {"seed", F::kUInt64, &c.seed, false, "seed of the training RNG"},
       {"threads", F::kInt, &c.threads, false, "worker threads per batch"},
       {"checkpoint_every", F::kLong, &c.checkpoint_every, false, "iterations between checkpoints"},
@@ -125,6 +127,8 @@ std::vector<ConfigProblem> check_config(const ModelConfig& m, const TrainConfig&
   if (!(t.clip_norm > 0)) train("clip_norm", "must be > 0");
   if (t.curriculum_iterations < 0) train("curriculum_iterations", "must be >= 0");
   if (!(t.node_dropout >= 0 && t.node_dropout <= 1)) train("node_dropout", "must be in [0, 1]");
+  if (t.stored_masks != "replace" && t.stored_masks != "add" && t.stored_masks != "ignore")
+    train("stored_masks", "must be replace, add or ignore, not '" + t.stored_masks + "'");
   if (t.threads < 1 || t.threads > 256) train("threads", "must be in [1, 256]");
   if (t.checkpoint_every < 1) train("checkpoint_every", "must be >= 1");
   if (t.validate_every < 1) train("validate_every", "must be >= 1");

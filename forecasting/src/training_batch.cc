@@ -114,6 +114,11 @@ BatchSampler::BatchSampler(const SequenceSet* train, const ModelConfig& model,
     throw Error("no training window: every training sequence is shorter than H + T_max + 1 = " +
                 std::to_string(model.history + model.horizon + 1) + " frames");
   if (windows_.size() > UINT32_MAX) throw Error("too many training windows");
+  for (const TrainingSequence& s : train->sequences)
+    if (s.has_mask() && s.visible.size() != size_t(s.frames) * size_t(train->nodes))
+      throw Error("training sequence '" + s.name + "': its mask has " +
+                  std::to_string(s.visible.size()) + " entries, not frames x nodes = " +
+                  std::to_string(size_t(s.frames) * size_t(train->nodes)));
   shuffle_epoch();
 }
 
@@ -127,25 +132,38 @@ void BatchSampler::shuffle_epoch() {
 }
 
 void BatchSampler::fill(const WindowRef& w, int b, TrainingBatch* out, bool augment) {
-  copy_window(data_->sequences[w.sequence], w.start, b, out);
+  const TrainingSequence& seq = data_->sequences[w.sequence];
+  copy_window(seq, w.start, b, out);
   if (!augment) {
     anchor_signs(b, out);
     return;
   }
   if (cfg_.yaw_augment) rotate_yaw(b, 2 * M_PI * rng_.uniform01(), data_->root_is_node, out);
+  const int H = out->H, N = out->N;
+  auto occlude = [&](int f, int n) {
+    float* q = &out->q_hist[((size_t(b) * H + f) * N + n) * 4];
+    q[0] = 1.f;
+    q[1] = q[2] = q[3] = 0.f;
+  };
+  // Stored masks (augmented sets): the history frames the mask hides get the identity, as with
+  // random node dropout. The random numbers below are drawn whatever the mask and the setting,
+  // so that the data order and the other augmentations do not depend on them.
+  const bool use_mask = seq.has_mask() && cfg_.stored_masks != "ignore";
+  const bool random_too = !use_mask || cfg_.stored_masks == "add";
   if (cfg_.node_dropout > 0) {
     // Spec 12.4: per batch element a stretch of the last k in {1..H} history frames; each joint
     // node occluded with probability p is set to the identity there (before dq is formed).
-    const int H = out->H, N = out->N;
     const int k = 1 + static_cast<int>(rng_.uniform_int(static_cast<uint64_t>(H)));
     for (int n = 0; n < N; ++n) {
-      if (rng_.uniform01() >= cfg_.node_dropout) continue;
-      for (int f = H - k; f < H; ++f) {
-        float* q = &out->q_hist[((size_t(b) * H + f) * N + n) * 4];
-        q[0] = 1.f;
-        q[1] = q[2] = q[3] = 0.f;
-      }
+      if (rng_.uniform01() >= cfg_.node_dropout || !random_too) continue;
+      for (int f = H - k; f < H; ++f) occlude(f, n);
     }
+  }
+  if (use_mask) {
+    const uint8_t* vis = seq.visible.data() + size_t(w.start) * N;
+    for (int f = 0; f < H; ++f)
+      for (int n = 0; n < N; ++n)
+        if (!vis[size_t(f) * N + n]) occlude(f, n);
   }
   anchor_signs(b, out);
 }

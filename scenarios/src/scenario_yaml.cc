@@ -113,6 +113,27 @@ void read_safety(YamlFields f, SafetySpec* s) {
   f.finish();
 }
 
+void read_render(YamlFields f, RenderSpec* r) {
+  f.boolean("enabled", &r->enabled);
+  f.integer("width", &r->width, 64, 3840);
+  f.integer("height", &r->height, 64, 2160);
+  f.choice("camera", &r->camera, {"fixed", "tracking"});
+  f.vec3("look_at", &r->look_at);
+  f.number("distance", &r->distance, 0.1, 100);
+  f.number("azimuth_deg", &r->azimuth, -360, 360);
+  f.number("elevation_deg", &r->elevation, -90, 90);
+  std::vector<double> ms;
+  for (double h : r->horizons_s) ms.push_back(h * 1000);
+  f.numbers("horizons_ms", &ms, 1, 10000, true);
+  r->horizons_s.clear();
+  for (double m : ms) r->horizons_s.push_back(m / 1000);
+  f.integer("samples", &r->samples, 0, 256);
+  f.choice("preset", &r->preset, {"fast", "quality"});
+  f.finish();
+}
+
+}  // namespace
+
 void read_occlusion(YamlFields f, OcclusionSpec* o) {
   f.require("type");
   f.choice("type", &o->type,
@@ -172,27 +193,6 @@ void read_obstacle(YamlFields f, ObstacleSpec* o) {
   o->yaw = yaw_deg * kDeg;
   f.finish();
 }
-
-void read_render(YamlFields f, RenderSpec* r) {
-  f.boolean("enabled", &r->enabled);
-  f.integer("width", &r->width, 64, 3840);
-  f.integer("height", &r->height, 64, 2160);
-  f.choice("camera", &r->camera, {"fixed", "tracking"});
-  f.vec3("look_at", &r->look_at);
-  f.number("distance", &r->distance, 0.1, 100);
-  f.number("azimuth_deg", &r->azimuth, -360, 360);
-  f.number("elevation_deg", &r->elevation, -90, 90);
-  std::vector<double> ms;
-  for (double h : r->horizons_s) ms.push_back(h * 1000);
-  f.numbers("horizons_ms", &ms, 1, 10000, true);
-  r->horizons_s.clear();
-  for (double m : ms) r->horizons_s.push_back(m / 1000);
-  f.integer("samples", &r->samples, 0, 256);
-  f.choice("preset", &r->preset, {"fast", "quality"});
-  f.finish();
-}
-
-}  // namespace
 
 const char* task_name(Task t) {
   return t == Task::kHandover ? "handover" : "crossing";

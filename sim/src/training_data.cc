@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <regex>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "motron/error.h"
 #include "motron/model/model_setup.h"
 #include "motron/sim/mocap_import.h"
+#include "motron/visibility_mask.h"
 
 namespace motron::sim {
 
@@ -34,8 +36,33 @@ bool is_clip_file_name(const std::string& file_name) {
   return std::regex_match(n, h36m);
 }
 
-// Sequence of the skeleton's dynamic joints; signs made continuous per joint in float.
-TrainingSequence to_sequence(const Clip& clip, const std::vector<int>& dyn, std::string name) {
+// An augmented set's manifest starts with "format: motron-augment" and "version: N" lines
+// (written by scenarios/augment.cc); only version 1 is known.
+void check_augment_manifest(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  bool format = false;
+  long line_no = 0;
+  while (std::getline(in, line) && line_no < 50) {
+    ++line_no;
+    if (line == "format: motron-augment") format = true;
+    if (line.rfind("version: ", 0) == 0) {
+      if (!format) break;
+      if (line != "version: 1")
+        throw file_error(path, line_no,
+                         "augmented set " + line + " is not known to this build (version 1)");
+      return;
+    }
+  }
+  throw file_error(path, 0,
+                   "not an augmented-set manifest (expected 'format: motron-augment' and "
+                   "'version: 1' lines)");
+}
+
+// Sequence of the skeleton's dynamic joints; signs made continuous per joint in float. `mask`
+// (may be null) is the clip's visibility at its own frames, reduced here to the dynamic joints.
+TrainingSequence to_sequence(const Clip& clip, const std::vector<int>& dyn, std::string name,
+                             const VisibilityMask* mask = nullptr) {
   TrainingSequence s;
   s.name = std::move(name);
   s.frames = clip.num_frames();
@@ -57,7 +84,28 @@ TrainingSequence to_sequence(const Clip& clip, const std::vector<int>& dyn, std:
     }
     for (int a = 0; a < 3; ++a) s.p[size_t(f) * 3 + a] = float(clip.root_translation[f][a]);
   }
+  if (mask) {
+    s.visible.resize(size_t(s.frames) * N);
+    for (int f = 0; f < s.frames; ++f)
+      for (size_t n = 0; n < N; ++n) s.visible[size_t(f) * N + n] = mask->at(f, dyn[n]);
+  }
   return s;
+}
+
+// The stored mask of a clip of an augmented set (docs/augmentation.md): a clip
+// DIR/clips/NAME.mclip whose DIR holds an augment.yaml of a known format has the mask
+// DIR/masks/NAME.mask.csv if that file exists. Returns "" for every other clip. Throws for an
+// augment.yaml of another format or version.
+std::string stored_mask_path(const std::string& clip_path) {
+  const fs::path p(clip_path);
+  if (p.parent_path().filename() != "clips" || p.extension() != ".mclip") return "";
+  const fs::path dir = p.parent_path().parent_path();
+  const fs::path manifest = dir / "augment.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(manifest, ec)) return "";
+  check_augment_manifest(manifest.string());
+  const fs::path mask = dir / "masks" / (p.stem().string() + ".mask.csv");
+  return fs::is_regular_file(mask, ec) ? mask.string() : "";
 }
 
 void check_same_joints(const Clip& clip, const Skeleton& skeleton, const std::string& path) {
@@ -69,7 +117,8 @@ void check_same_joints(const Clip& clip, const Skeleton& skeleton, const std::st
                          std::to_string(skeleton.num_joints()) + " joints)");
 }
 
-// The sequences of one file (see the header for phases and mirroring).
+// The sequences of one file (see the header for phases and mirroring). A stored mask follows
+// the clip through mirroring (columns swapped like the joints) and resampling (nearest frame).
 // With `skip_other_skeletons`, a clip of another hierarchy gives no sequences and sets *skipped.
 std::vector<TrainingSequence> file_sequences(const std::string& path, const Skeleton& skeleton,
                                              double fps, bool mirror, bool skip_other_skeletons,
@@ -82,25 +131,41 @@ std::vector<TrainingSequence> file_sequences(const std::string& path, const Skel
   }
   check_same_joints(clip, skeleton, path);
   clip.skeleton.is_static = skeleton.is_static;
+  const std::string mask_path = stored_mask_path(path);
+  std::vector<VisibilityMask> masks;
+  if (!mask_path.empty())
+    masks.push_back(load_mask_csv(mask_path, clip.num_joints(), clip.num_frames()));
   const std::vector<int> dyn = skeleton.dynamic_joints();
   const std::string stem =
       fs::path(path).parent_path().filename().string() + "/" + fs::path(path).filename().string();
   std::vector<Clip> variants{clip};
-  if (mirror) variants.push_back(mirror_clip(clip));
+  if (mirror) {
+    variants.push_back(mirror_clip(clip));
+    if (!masks.empty()) masks.push_back(mirror_mask(masks[0], clip.skeleton));
+  }
   const double ratio = clip.fps / fps;
   const int k = static_cast<int>(std::lround(ratio));
   const bool integer = k >= 1 && std::abs(ratio - k) < 1e-6;
   std::vector<TrainingSequence> out;
   for (size_t v = 0; v < variants.size(); ++v) {
     const std::string tag = v ? " mirrored" : "";
+    const VisibilityMask* mask = masks.empty() ? nullptr : &masks[v];
+    // The mask at the output frames of a resampling from (start, step) in source frames.
+    auto resampled = [&](const Clip& c, double start, double step) {
+      if (!mask) return to_sequence(c, dyn, "", nullptr);
+      const VisibilityMask m = resample_mask(*mask, start, step, c.num_frames());
+      return to_sequence(c, dyn, "", &m);
+    };
     if (integer && k == 1) {
-      out.push_back(to_sequence(variants[v], dyn, stem + tag));
+      out.push_back(to_sequence(variants[v], dyn, stem + tag, mask));
     } else if (integer) {
-      for (int phase = 0; phase < k; ++phase)
-        out.push_back(to_sequence(resample(variants[v], fps, phase), dyn,
-                                  stem + " phase " + std::to_string(phase) + tag));
+      for (int phase = 0; phase < k; ++phase) {
+        out.push_back(resampled(resample(variants[v], fps, phase), phase, k));
+        out.back().name = stem + " phase " + std::to_string(phase) + tag;
+      }
     } else {
-      out.push_back(to_sequence(resample(variants[v], fps, 0), dyn, stem + tag));
+      out.push_back(resampled(resample(variants[v], fps, 0), 0, ratio));
+      out.back().name = stem + tag;
     }
   }
   return out;

@@ -21,3 +21,8 @@ target_include_directories(test_scenario_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 add_dependencies(test_scenario_cli motron-sim)
 motron_add_test(test_study_cli SOURCES test_study_cli.cc)
 add_dependencies(test_study_cli motron-sim)
+
+# `motron-sim augment` (docs/augmentation.md): spec parsing, transforms, line-of-sight masks,
+# byte-identical output per seed, the atomic folder, a short training run from the set.
+motron_add_test(test_augment SOURCES test_augment.cc LIBS motron_scenarios motron_cli_train)
+target_include_directories(test_augment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

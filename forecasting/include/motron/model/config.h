@@ -53,6 +53,10 @@ struct TrainConfig {
   bool mirror = true;         // mirrored copies as extra data (spec 6.5)
   bool yaw_augment = false;   // random rotation about the vertical (spec 13.9.4)
   double node_dropout = 0.0;  // probability per (batch element, node) (spec 12.4)
+  // How sequences with a stored visibility mask (augmented sets, docs/augmentation.md) are
+  // occluded: "replace" (the mask only, no random node dropout there), "add" (mask or random
+  // dropout) or "ignore" (random dropout only). Sequences without a mask are not affected.
+  std::string stored_masks = "replace";
   unsigned long long seed = 52345;
   int threads = 2;
   long checkpoint_every = 1000;

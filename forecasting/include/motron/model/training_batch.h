@@ -8,7 +8,8 @@
 // BatchSampler draws batches from every window of H + T_max frames (start indices 0..L-H-T_max-1:
 // the last window is left out, spec 6.1 quirk), in shuffled epochs, and applies per iteration:
 // the random horizon T' ~ U{1..p} with the cosine curriculum (spec 6.2, 12.3), node dropout
-// (spec 12.4) and the rotation about the vertical (spec 13.9.4). All randomness comes from one
+// (spec 12.4), stored visibility masks (TrainConfig::stored_masks) and the rotation about the
+// vertical (spec 13.9.4). All randomness comes from one
 // TrainRng whose state, together with (epoch, cursor), is the sampler's whole state.
 #pragma once
 
@@ -26,6 +27,11 @@ struct TrainingSequence {
   int frames = 0;
   std::vector<float> q;  // [frames][N][4] dynamic joints in skeleton order
   std::vector<float> p;  // [frames][3] root position (metres, world), always filled
+  // Stored visibility mask of an augmented set (docs/augmentation.md): [frames][N], 1 seen,
+  // 0 occluded. Empty: the sequence has none. With TrainConfig::stored_masks replace or add, the
+  // sampler sets the history frames a mask hides to the identity, as node dropout does.
+  std::vector<uint8_t> visible;
+  bool has_mask() const { return !visible.empty(); }
 };
 
 struct SequenceSet {

@@ -15,6 +15,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario parse_scenario(YAML::Node root, const std::string& path,
                         const std::set<std::string>& overridden = {});
 
+// One entry of a scenario's `occlusion` and `obstacles` lists (also read by the augmentation
+// spec, augment.h, whose occlusion blocks share the scenario's field names).
+void read_occlusion(YamlFields f, OcclusionSpec* o);
+void read_obstacle(YamlFields f, ObstacleSpec* o);
+
 // The folder of the project's committed robots (scenarios/robots).
 std::string robots_dir();
 

@@ -7,6 +7,9 @@
 //   - otherwise (Bandai 30 -> 25 Hz): one sequence resampled with slerp;
 //   - with mirroring, the mirrored clip contributes the same sequences again.
 // Missing files (e.g. an absent subaction) are simply not there: whatever a folder holds is used.
+// An augmented set (`motron-sim augment`, docs/augmentation.md) is a folder like any other: its
+// clips/*.mclip are found by the scan, and each one's stored mask masks/NAME.mask.csv (if any)
+// is loaded with it into TrainingSequence::visible, mirrored and resampled along with the clip.
 #pragma once
 
 #include <string>

@@ -1,0 +1,38 @@
+// motron-sim augment SPEC.yaml --out DIR [--set field=value ...]
+// An augmented training set from mocap files (scenarios/augment.h, docs/augmentation.md):
+// mirroring, rotation about the vertical, time scaling and stored occlusion masks.
+#include <cstdio>
+#include <iostream>
+
+#include "motron/scenarios/augment.h"
+#include "verbs.h"
+
+namespace motron::cli {
+
+namespace {
+
+struct AugmentArgs {
+  std::string spec, out;
+  std::vector<std::string> overrides;
+};
+
+}  // namespace
+
+void add_augment_verb(CLI::App& app) {
+  auto a = std::make_shared<AugmentArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "augment",
+      "Write an augmented training set (transformed clips and occlusion masks) for train_data");
+  cmd->add_option("spec", a->spec, "Augmentation spec (configs/augment_*.yaml)")->required();
+  cmd->add_option("--out", a->out, "Output folder (replaced atomically)")->required();
+  cmd->add_option("--set", a->overrides, "Override a spec field, e.g. --set copies=4 (repeatable)");
+  cmd->callback([a] {
+    const scenarios::AugmentSpec spec = scenarios::load_augment_spec(a->spec, a->overrides);
+    const scenarios::AugmentResult r = scenarios::write_augmented_set(spec, a->out, &std::cerr);
+    std::printf("augment: %zu clips, %lld frames, mean occluded fraction %.3f; set in %s\n",
+                r.items.size(), static_cast<long long>(r.frames), r.occluded_fraction,
+                a->out.c_str());
+  });
+}
+
+}  // namespace motron::cli

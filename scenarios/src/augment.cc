@@ -1,0 +1,208 @@
+// The augmented-set writer of augment.h: transforms, masks, clip/mask files and the manifest.
+#include "motron/scenarios/augment.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <ostream>
+
+#include "motron/clip_io.h"
+#include "motron/clip_ops.h"
+#include "motron/error.h"
+#include "motron/model/train_rng.h"
+#include "motron/sim/mocap_import.h"
+#include "motron/sim/training_data.h"
+
+namespace motron::scenarios {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::string g9(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string vec_text(const Vec3d& v) {
+  return "[" + g9(v.x()) + ", " + g9(v.y()) + ", " + g9(v.z()) + "]";
+}
+
+// A YAML double-quoted scalar.
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+double occluded_fraction(const VisibilityMask& m, const Skeleton& sk) {
+  int64_t total = 0, hidden = 0;
+  for (int j : sk.dynamic_joints()) {
+    if (j == 0) continue;
+    for (int f = 0; f < m.frames; ++f) {
+      ++total;
+      hidden += m.at(f, j) ? 0 : 1;
+    }
+  }
+  return total ? double(hidden) / double(total) : 0.0;
+}
+
+std::string manifest_text(const AugmentSpec& spec, const AugmentResult& r) {
+  std::string t;
+  t += "# motron-sim augmented training set (docs/augmentation.md). Written last: a folder\n";
+  t += "# with this file is complete.\n";
+  t += "format: motron-augment\n";
+  t += "version: 1\n";
+  t += "spec_file: " + quoted(spec.path) + "\n";
+  t += "overrides: [";
+  for (size_t i = 0; i < spec.overrides.size(); ++i)
+    t += (i ? ", " : "") + quoted(spec.overrides[i]);
+  t += "]\n";
+  t += "seed: " + std::to_string(spec.seed) + "\n";
+  t += "items_count: " + std::to_string(r.items.size()) + "\n";
+  t += "frames: " + std::to_string(r.frames) + "\n";
+  t += "occluded_fraction: " + g9(r.occluded_fraction) + "\n";
+  t += "spec: |\n";
+  std::string line;
+  for (size_t i = 0; i <= spec.text.size(); ++i) {
+    if (i == spec.text.size() || spec.text[i] == '\n') {
+      if (i < spec.text.size() || !line.empty()) t += (line.empty() ? "" : "  ") + line + "\n";
+      line.clear();
+    } else if (spec.text[i] != '\r') {
+      line += spec.text[i];
+    }
+  }
+  t += "items:\n";
+  for (const AugmentItem& it : r.items) {
+    t += "  - id: \"" + it.id + "\"\n";
+    t += "    source: " + quoted(it.source) + "\n";
+    t += "    clip: clips/" + it.id + ".mclip\n";
+    t += "    mask: " + (it.has_mask ? "masks/" + it.id + ".mask.csv" : std::string("null")) + "\n";
+    t += "    copy: " + std::to_string(it.copy) + "\n";
+    t += "    mirrored: " + std::string(it.mirrored ? "true" : "false") + "\n";
+    t += "    yaw_deg: " + g9(it.yaw_deg) + "\n";
+    t += "    time_scale: " + g9(it.time_scale) + "\n";
+    t += "    frames: " + std::to_string(it.frames) + "\n";
+    t += "    fps: " + g9(it.fps) + "\n";
+    t += "    occluded_fraction: " + g9(it.occluded_fraction) + "\n";
+    t += "    sensors:" + std::string(it.sensors.empty() ? " []" : "") + "\n";
+    for (const SensorPlacement& s : it.sensors)
+      t += "      - {block: " + std::to_string(s.block) + ", position: " + vec_text(s.position) +
+           "}\n";
+    t += "    obstacles:" + std::string(it.obstacles.empty() ? " []" : "") + "\n";
+    for (const ObstacleSpec& o : it.obstacles)
+      t += "      - {name: " + o.name + ", shape: " + o.shape +
+           ", position: " + vec_text(o.position) + ", size: " + vec_text(o.size) +
+           ", yaw_deg: " + g9(o.yaw / kDeg) + "}\n";
+  }
+  return t;
+}
+
+bool is_augmented_set(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / "augment.yaml", ec);
+}
+
+}  // namespace
+
+Clip augment_transform(const Clip& clip, bool mirror, double scale, double yaw) {
+  Clip c = mirror ? mirror_clip(clip) : clip;
+  if (std::abs(scale - 1.0) > 1e-12) c = time_scale(c, 1.0 / scale);
+  if (yaw != 0) c = rotate_about_vertical(c, yaw, Vec3d::Zero());
+  return c;
+}
+
+AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& out_dir,
+                                  std::ostream* log) {
+  const fs::path out(out_dir);
+  std::error_code ec;
+  if (fs::exists(out, ec) &&
+      !(fs::is_directory(out, ec) && (fs::is_empty(out, ec) || is_augmented_set(out))))
+    throw file_error(out_dir, 0,
+                     "exists and is neither empty nor an augmented set (no augment.yaml): "
+                     "refusing to replace it");
+  // Every source is read before anything is written.
+  const std::vector<std::string> files = sim::list_clip_files(spec.sources);
+  if (files.empty()) throw file_error(spec.path, 0, "sources hold no clip file");
+  std::vector<Clip> clips;
+  for (const std::string& f : files) clips.push_back(sim::import_clip(f));
+
+  // Written under a temporary name beside the destination, then renamed into place.
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  fs::create_directories(parent, ec);
+  const fs::path tmp = parent / (out.filename().string() + ".partial-" + std::to_string(getpid()));
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "clips");
+  if (!spec.occlusion.empty()) fs::create_directories(tmp / "masks");
+
+  AugmentResult r;
+  double fraction_sum = 0;
+  int masked = 0;
+  try {
+    TrainRng rng(spec.seed);
+    for (size_t s = 0; s < clips.size(); ++s) {
+      for (int c = 0; c < spec.copies; ++c) {
+        // The transform draws of a copy, then one item per variant (plain, mirrored).
+        const double yaw_deg =
+            spec.yaw_deg.lo + (spec.yaw_deg.hi - spec.yaw_deg.lo) * rng.uniform01();
+        const double scale =
+            spec.time_scale.lo + (spec.time_scale.hi - spec.time_scale.lo) * rng.uniform01();
+        for (int m = 0; m < (spec.mirror ? 2 : 1); ++m) {
+          const uint64_t item_seed = rng.next_u64();
+          AugmentItem it;
+          char id[16];
+          std::snprintf(id, sizeof id, "%05zu", r.items.size());
+          it.id = id;
+          it.source = files[s];
+          it.copy = c;
+          it.mirrored = m == 1;
+          it.yaw_deg = yaw_deg;
+          it.time_scale = scale;
+          Clip clip = augment_transform(clips[s], it.mirrored, scale, yaw_deg * kDeg);
+          clip.source = it.source;
+          it.frames = clip.num_frames();
+          it.fps = clip.fps;
+          const VisibilityMask mask = augment_mask(spec, clip, item_seed, &it);
+          save_clip(clip, (tmp / "clips" / (it.id + ".mclip")).string());
+          if (!spec.occlusion.empty()) {
+            it.has_mask = true;
+            it.occluded_fraction = occluded_fraction(mask, clip.skeleton);
+            fraction_sum += it.occluded_fraction;
+            ++masked;
+            write_file_atomically((tmp / "masks" / (it.id + ".mask.csv")).string(),
+                                  format_mask_csv(mask, clip.fps));
+          }
+          r.frames += it.frames;
+          if (log)
+            *log << "augment " << it.id << ": " << fs::path(it.source).filename().string()
+                 << (it.mirrored ? " mirrored" : "") << ", yaw " << g9(yaw_deg) << " deg, time x"
+                 << g9(scale) << ", " << it.frames << " frames"
+                 << (it.has_mask ? ", occluded " + g9(100 * it.occluded_fraction) + " %" : "")
+                 << std::endl;
+          r.items.push_back(it);
+        }
+      }
+    }
+    r.occluded_fraction = masked ? fraction_sum / masked : 0.0;
+    write_file_atomically((tmp / "augment.yaml").string(), manifest_text(spec, r));
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  // Swap into place: an old set is moved aside first and removed after the rename.
+  const fs::path old = parent / (out.filename().string() + ".old-" + std::to_string(getpid()));
+  if (fs::exists(out, ec)) fs::rename(out, old);
+  fs::rename(tmp, out);
+  fs::remove_all(old, ec);
+  return r;
+}
+
+}  // namespace motron::scenarios

@@ -10,6 +10,7 @@
 #include "motron/eval/evaluator.h"
 #include "motron/kinematics.h"
 #include "motron/metrics/metric_table.h"
+#include "motron/metrics/sample_metrics.h"
 
 namespace motron {
 namespace {
@@ -159,38 +160,187 @@ class FakeMixture : public PoseForecaster {
   const Clip& clip_;
 };
 
+// Angles of spinning_clip at frame f: A about z, B about x.
+double angle_a(double f) {
+  return 0.1 * f;
+}
+double angle_b(double f) {
+  return 0.05 * f;
+}
+
+// B and C of the chain by hand (root static at 0, A at (1, 0, 0)): A turned by `a` about z, B by
+// `b` about x: B = A + Rz(a) (0, 1, 0), C = B + Rz(a) Rx(b) (0, 0, 1).
+std::pair<Vec3d, Vec3d> chain_bc(double a, double b) {
+  const Vec3d B(1 - std::sin(a), std::cos(a), 0);
+  return {B, B + Vec3d(std::sin(a) * std::sin(b), -std::cos(a) * std::sin(b), std::cos(b))};
+}
+
+// MPJPE (mm, over the 4 joints; the root and A never move) of the chain at (a, b) against the
+// truth at (ta, tb).
+double chain_mpjpe_mm(double a, double b, double ta, double tb) {
+  const auto [pb, pc] = chain_bc(a, b);
+  const auto [qb, qc] = chain_bc(ta, tb);
+  return 1000 * ((pb - qb).norm() + (pc - qc).norm()) / 4;
+}
+
+// The chain pose with A at `a` and B at `b` about their axes.
+void set_chain(PoseSequence* s, int t, double a, double b) {
+  s->pose(t)[1] = quat_axis_angle<double>(Vec3d::UnitZ(), a);
+  s->pose(t)[2] = quat_axis_angle<double>(Vec3d::UnitX(), b);
+}
+
+// Modes with known weights on spinning_clip: the truth (0.2), zero velocity (0.5, the likeliest)
+// and the truth with A turned 0.3 further (0.3). The point forecast is the pi-weighted mean of the
+// modes (exact here: each joint turns about one fixed axis). The distribution's samples are the
+// truth with A turned further by 0.1, 0.2 and 0.4 (whatever the seed), and its log-likelihood of
+// step t is minus the root x of the truth it is given (so the evaluator must pass the truth).
+class HandMixture : public PoseForecaster {
+ public:
+  static constexpr double kTurn = 0.3;
+  static constexpr double kDelta[3] = {0.1, 0.2, 0.4};
+  std::string name() const override { return "hand"; }
+  std::string point_method() const override { return "hand_wmean"; }
+  int history_frames() const override { return 2; }
+  Forecast predict(const PoseSequence& history, int steps) const override {
+    const int n = int(std::lround(history.root_translation.back().x() / 0.1));  // the present
+    Forecast f;
+    PoseSequence truth = history, zv = history;
+    truth.resize(steps, history.joints);
+    zv.resize(steps, history.joints);
+    PoseSequence far = truth, mean = truth;
+    for (int t = 0; t < steps; ++t) {
+      for (PoseSequence* s : {&truth, &zv, &far, &mean})
+        for (int j = 0; j < s->joints; ++j) s->pose(t)[j] = quat_identity<double>();
+      const double ta = angle_a(n + t + 1), tb = angle_b(n + t + 1);
+      set_chain(&truth, t, ta, tb);
+      set_chain(&zv, t, angle_a(n), angle_b(n));
+      set_chain(&far, t, ta + kTurn, tb);
+      set_chain(&mean, t, 0.2 * ta + 0.5 * angle_a(n) + 0.3 * (ta + kTurn),
+                0.2 * tb + 0.5 * angle_b(n) + 0.3 * tb);
+    }
+    f.point = mean;
+    f.modes = {truth, zv, far};
+    f.mode_weights = {0.2, 0.5, 0.3};
+    f.distribution = std::make_shared<Dist>(truth);
+    return f;
+  }
+
+ private:
+  struct Dist : ForecastDistribution {
+    explicit Dist(PoseSequence t) : truth(std::move(t)) {}
+    PoseSequence truth;
+    std::vector<double> log_likelihood_per_step(const PoseSequence& y) const override {
+      std::vector<double> ll(y.frames());
+      for (int t = 0; t < y.frames(); ++t) ll[t] = -y.root_translation[t].x();
+      return ll;
+    }
+    std::vector<PoseSequence> sample(int count, uint64_t) const override {
+      std::vector<PoseSequence> out(count, truth);
+      for (int s = 0; s < count; ++s)
+        for (int t = 0; t < truth.frames(); ++t)
+          out[s].pose(t)[1] =
+              quat_mul(quat_axis_angle<double>(Vec3d::UnitZ(), kDelta[s % 3]), truth.pose(t)[1]);
+      return out;
+    }
+  };
+};
+
 TEST(Evaluator, ModesDistributionAndSamples) {
   const Clip c = spinning_clip(60, 0.1);
-  FakeMixture fm(c);
+  HandMixture hm;
   EvalOptions opt;
   opt.steps = 4;
   opt.best_of = {2, 3};
-  opt.samples = 20;
-  opt.seed = 11;
+  opt.samples = 3;
+  opt.sample_joints = {2, 3};  // B and C
   MetricTable table;
-  evaluate_windows({&c}, {{0, 9, "spin"}, {0, 30, "spin"}}, {&fm}, opt, &table);
+  const std::vector<int> presents = {9, 30};
+  evaluate_windows({&c}, {{0, presents[0], "spin"}, {0, presents[1], "spin"}}, {&hm}, opt, &table);
   const auto A = MetricTable::Average::kOverActions;
-  for (int step = 1; step <= 4; ++step) {
-    const double zv = std::hypot(0.1 * step, 0.05 * step);
-    EXPECT_NEAR(table.value("fake_mean", "spin", "mae_l2", step, A), zv, 1e-9);
-    EXPECT_NEAR(table.value("mlmode", "spin", "mae_l2", step, A), zv, 1e-9);  // pi = 0.5 mode
-    EXPECT_NEAR(table.value("bo3", "spin", "mae_l2", step, A), 0.0, 1e-9);    // includes the truth
-    EXPECT_NEAR(table.value("bo3", "spin", "mpjpe_mm", step, A), 0.0, 1e-6);
-    EXPECT_NEAR(table.value("fake", "spin", "nll", step, A), 1.5, 1e-12);
-    const double kde = table.value("fake", "spin", "kde_nll", step, A);
-    EXPECT_TRUE(std::isfinite(kde));
-    EXPECT_LT(kde, 20.0 * 2);  // two movable joints (B and C), each clipped at 20
-    EXPECT_GT(table.value("fake", "spin", "apd", step, A), 0.0);
-    EXPECT_GT(table.value("fake", "spin", "fde", step, A), 0.0);
+  const int T = opt.steps;
+
+  // Expectations by hand, per window, then averaged over the two windows (1-based step s).
+  std::vector<double> wmean_mae(T), wmean_mpj(T), ml_mae(T), ml_mpj(T), bo2_mae(T), bo2_mpj(T),
+      nll(T), apd(T), ade(T), fde(T);
+  for (int n : presents) {
+    std::vector<double> zv_mae(T), zv_mpj(T), far_mpj(T);
+    for (int s = 1; s <= T; ++s) {
+      const double ta = angle_a(n + s), tb = angle_b(n + s), a0 = angle_a(n), b0 = angle_b(n);
+      // W-Mean: A lags by 0.5 (ta - a0) and leads by 0.3 x 0.3; B lags by 0.5 (tb - b0).
+      wmean_mae[s - 1] += std::hypot(0.09 - 0.5 * (ta - a0), 0.5 * (tb - b0)) / 2;
+      wmean_mpj[s - 1] += chain_mpjpe_mm(0.5 * (ta + a0) + 0.09, 0.5 * (tb + b0), ta, tb) / 2;
+      zv_mae[s - 1] = std::hypot(ta - a0, tb - b0);
+      zv_mpj[s - 1] = chain_mpjpe_mm(a0, b0, ta, tb);
+      far_mpj[s - 1] = chain_mpjpe_mm(ta + 0.3, tb, ta, tb);
+      nll[s - 1] += 0.1 * (n + s) / 2;
+    }
+    // bo2 picks, per metric and window, the lower time-averaged error of the two likeliest modes
+    // (zero velocity, the turned truth at 0.3 rad throughout).
+    const auto mean = [](const std::vector<double>& v) {
+      double m = 0;
+      for (double x : v) m += x / v.size();
+      return m;
+    };
+    ASSERT_LT(mean(zv_mae), 0.3);
+    for (int t = 0; t < T; ++t) {
+      ml_mae[t] += zv_mae[t] / 2;
+      ml_mpj[t] += zv_mpj[t] / 2;
+      bo2_mae[t] += zv_mae[t] / 2;
+      bo2_mpj[t] += (mean(zv_mpj) < mean(far_mpj) ? zv_mpj[t] : far_mpj[t]) / 2;
+    }
+    // Samples: the truth with A turned further by delta. Per step, a sample lies
+    // 2 sin(delta / 2) from the truth at B and (1 - sin b) 2 sin(delta / 2) at C (C circles at
+    // radius 1 - sin b); two samples lie apart by the same with their difference of delta.
+    const auto step_dist = [](double delta, double b) {
+      return 2 * std::sin(delta / 2) * std::hypot(1.0, 1 - std::sin(b));
+    };
+    const double* d = HandMixture::kDelta;
+    const double pairs[3] = {d[1] - d[0], d[2] - d[0], d[2] - d[1]};
+    for (int h = 1; h <= T; ++h) {
+      double sq = 0, mean_closest = 0;
+      for (int s = 1; s <= h; ++s) {
+        sq += std::pow(std::hypot(1.0, 1 - std::sin(angle_b(n + s))), 2);
+        mean_closest += step_dist(d[0], angle_b(n + s)) / h;
+      }
+      double pair_sum = 0;
+      for (double p : pairs) pair_sum += 2 * std::sin(p / 2) * std::sqrt(sq);
+      apd[h - 1] += pair_sum / 3 / 2;
+      ade[h - 1] += mean_closest / 2;
+      fde[h - 1] += step_dist(d[0], angle_b(n + h)) / 2;
+    }
   }
-  // bo2 chooses between zero velocity (mean error 0.1118 x 2.5 = 0.2795) and the turned truth
-  // (0.3 at every step): zero velocity, so its per-step errors are reported.
-  EXPECT_NEAR(table.value("bo2", "spin", "mae_l2", 4, A), std::hypot(0.4, 0.2), 1e-9);
-  // Same seed, same numbers.
-  MetricTable again;
-  evaluate_windows({&c}, {{0, 9, "spin"}, {0, 30, "spin"}}, {&fm}, opt, &again);
-  EXPECT_EQ(table.value("fake", "spin", "kde_nll", 3, A),
-            again.value("fake", "spin", "kde_nll", 3, A));
+  for (int s = 1; s <= T; ++s) {
+    SCOPED_TRACE(s);
+    EXPECT_NEAR(table.value("hand_wmean", "spin", "mae_l2", s, A), wmean_mae[s - 1], 1e-9);
+    EXPECT_NEAR(table.value("hand_wmean", "spin", "mpjpe_mm", s, A), wmean_mpj[s - 1], 1e-6);
+    EXPECT_NEAR(table.value("mlmode", "spin", "mae_l2", s, A), ml_mae[s - 1], 1e-9);
+    EXPECT_NEAR(table.value("mlmode", "spin", "mpjpe_mm", s, A), ml_mpj[s - 1], 1e-6);
+    EXPECT_NEAR(table.value("bo2", "spin", "mae_l2", s, A), bo2_mae[s - 1], 1e-9);
+    EXPECT_NEAR(table.value("bo2", "spin", "mpjpe_mm", s, A), bo2_mpj[s - 1], 1e-6);
+    EXPECT_NEAR(table.value("bo3", "spin", "mae_l2", s, A), 0.0, 1e-9);  // includes the truth
+    EXPECT_NEAR(table.value("bo3", "spin", "mpjpe_mm", s, A), 0.0, 1e-6);
+    EXPECT_NEAR(table.value("hand", "spin", "nll", s, A), nll[s - 1], 1e-12);
+    EXPECT_NEAR(table.value("hand", "spin", "apd", s, A), apd[s - 1], 1e-9);
+    EXPECT_NEAR(table.value("hand", "spin", "ade", s, A), ade[s - 1], 1e-9);
+    EXPECT_NEAR(table.value("hand", "spin", "fde", s, A), fde[s - 1], 1e-9);
+  }
+  // B alone: its three samples lie on the circle z = 0 (exactly: A turns about z), so the kernel
+  // covariance is singular and the KDE term is the clip; APD is the chords times sqrt(h).
+  opt.sample_joints = {2};
+  MetricTable b_only;
+  evaluate_windows({&c}, {{0, presents[0], "spin"}, {0, presents[1], "spin"}}, {&hm}, opt, &b_only);
+  const double* d = HandMixture::kDelta;
+  const double chords =
+      2 * (std::sin((d[1] - d[0]) / 2) + std::sin((d[2] - d[0]) / 2) + std::sin((d[2] - d[1]) / 2));
+  for (int h = 1; h <= T; ++h) {
+    EXPECT_EQ(b_only.value("hand", "spin", "kde_nll", h, A), kKdeNllClip);
+    EXPECT_NEAR(b_only.value("hand", "spin", "apd", h, A), chords / 3 * std::sqrt(double(h)), 1e-9);
+    EXPECT_NEAR(b_only.value("hand", "spin", "fde", h, A), 2 * std::sin(d[0] / 2), 1e-9);
+  }
+  // The point forecast is neither the likeliest mode nor the best: the tables keep them apart.
+  EXPECT_GT(std::abs(table.value("hand_wmean", "spin", "mae_l2", 4, A) -
+                     table.value("mlmode", "spin", "mae_l2", 4, A)),
+            0.05);
 }
 
 // The root's path only (rotations stay at the identity): p(f) = f v + f^2 a / 2.

@@ -274,8 +274,12 @@ void YamlFields::file_path(const std::string& key, std::string* out, bool must_e
   fs::path p(s);
   if (p.is_relative()) p = fs::path(file_).parent_path() / p;
   const std::string resolved = p.lexically_normal().string();
-  if (must_exist && !fs::exists(resolved))
-    fail(key, "names a file that does not exist: " + resolved);
+  // The error_code form: a name the system cannot even look up (too long, a loop of links) is a
+  // bad field like a missing file, not a std::filesystem exception.
+  std::error_code ec;
+  if (must_exist && !fs::exists(resolved, ec))
+    fail(key, ec ? "names a file that cannot be looked up (" + ec.message() + "): " + resolved
+                 : "names a file that does not exist: " + resolved);
   *out = resolved;
 }
 

@@ -86,6 +86,10 @@ TEST(ScenarioFile, ErrorsNameFileLineAndField) {
            "duration_ms: 1000\nhuman:\n  clip: " + test::walk_clip() +
            "\nrobot:\n  task: crossing\nforecaster:\n  type: motron\n",
        "forecaster.checkpoint is required"},
+      // A name the system cannot look up (ENAMETOOLONG) threw std::filesystem_error (found
+      // while writing fuzz/fuzz_scenario_yaml, docs/FUZZING.md).
+      {test::crossing_yaml(std::string(300, 'a') + ".bvh", ""),
+       "human.clip names a file that cannot be looked up (File name too long)"},
       {"duration_ms: 1000\n", "human is required"},
       {kGood + "control_rate_hz: 30\n", "timestep_ms must divide the control period"},
       {"duration_ms: [1\n", "s.yaml:2: YAML"},

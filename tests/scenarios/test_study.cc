@@ -144,6 +144,10 @@ TEST(Study, RefusesUnknownStudyKeyAndDoubleSweep) {
   EXPECT_NE(e.find("study.yaml:3: grid.seed must be a list"), std::string::npos) << e;
   e = error_of(write_study("nobase", "base: nothere.yaml\n"));
   EXPECT_NE(e.find("study.yaml:1: base names a file that does not exist"), std::string::npos) << e;
+  // ENAMETOOLONG threw std::filesystem_error (found writing fuzz/, docs/FUZZING.md).
+  e = error_of(write_study("longbase", "base: " + std::string(300, 'b') + ".yaml\n"));
+  EXPECT_NE(e.find("study.yaml:1: base names a file that cannot be looked up"), std::string::npos)
+      << e;
 }
 
 TEST(Study, ShardsPartitionRuns) {

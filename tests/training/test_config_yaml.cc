@@ -88,8 +88,8 @@ TEST(ConfigYaml, WrongTypesAndSyntaxErrors) {
   EXPECT_NE(e.find("repeated"), std::string::npos) << e;
 }
 
-// Found by fuzz/fuzz_config_yaml (docs/FUZZING.md): a key that is a list, a mapping or null
-// escaped as yaml-cpp's TypedBadConversion instead of a motron::Error.
+// Found while writing fuzz/fuzz_config_yaml (docs/FUZZING.md): a key that is a list, a mapping or
+// null escaped as yaml-cpp's TypedBadConversion instead of a motron::Error.
 TEST(ConfigYaml, NonScalarKeysAreCleanErrors) {
   std::string e = error_of("{[a]: 1}\n");
   EXPECT_NE(e.find("cfg.yaml:1: a section must be a plain name"), std::string::npos) << e;

@@ -33,11 +33,6 @@ std::string duration_text(double s) {
   return b;
 }
 
-// The iteration a checkpoint was taken at; -1 if it does not say (an old export).
-long checkpoint_iteration(const Checkpoint& c) {
-  return c.has_training_state ? static_cast<long>(c.training.iteration) : -1;
-}
-
 std::string number(double v, const char* fmt = "%.4f") {
   if (std::isnan(v)) return "-";
   char b[32];
@@ -105,7 +100,7 @@ TrainRunResult run_training(const TrainRunOptions& o) {
            << (start.has_training_state ? "" : " (weights only: fresh optimiser and data order)")
            << std::endl;
   } else if (!o.init_from.empty()) {
-    const long it = o.init_iteration >= 0 ? o.init_iteration : checkpoint_iteration(start);
+    const long it = o.init_iteration >= 0 ? o.init_iteration : static_cast<long>(start.iteration);
     trainer.init_from(start, o.init_from, it);
     if (log)
       *log << "initialised from " << o.init_from << "'s weights at iteration "

@@ -197,6 +197,7 @@ Checkpoint Trainer::make_checkpoint(bool with_training_state) const {
   c.skeleton = skeleton_;
   c.params = params_to_blocks(model_);
   c.has_training_state = with_training_state;
+  c.iteration = iteration_;
   if (with_training_state) {
     TrainingState& t = c.training;
     t.iteration = iteration_;

@@ -87,6 +87,13 @@ TEST(TrainInitFrom, ContinuesTheIterationCountWithAFreshOptimiser) {
   EXPECT_EQ(c.training.iteration, 7);
   EXPECT_EQ(c.training.optimizer.step, 3);  // fresh optimiser: 3 steps, not 7
   EXPECT_EQ(c.train.lr_warmup, 2);          // recorded, so a resume keeps the same warm-up
+  // An inference-only export records its iteration too.
+  Checkpoint exported = load_checkpoint(base + "/ckpt_last.bin");
+  exported.has_training_state = false;
+  exported.training = TrainingState();
+  save_checkpoint(base + "/export.ckpt", exported);
+  const std::string dir3 = test::scratch_dir("init_from_export");
+  EXPECT_EQ(train(dir3, 6, base + "/export.ckpt", 2).start_iteration, 4);
   // --init-iteration overrides what the file says.
   const std::string dir2 = test::scratch_dir("init_from_iteration");
   EXPECT_EQ(train(dir2, 12, base + "/ckpt_last.bin", 2, 10).start_iteration, 10);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -237,6 +238,95 @@ TEST(CliEvaluate, PositionModelReportsTheRootError) {
     const std::string row = "wmean,walk," + std::to_string(40 * (t + 1)) + ",root_error_m,";
     EXPECT_NEAR(csv_value(csv, row), expect[t], 1e-7 * expect[t] + 1e-9) << row;
   }
+}
+
+// A shell command's exit code and output (stderr folded in).
+CliRun run_shell(const std::string& cmd) {
+  CliRun r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+// scripts/results.sh's simulator-model steps: the validation clips from a config's
+// train.val_data (files and folders, relative to the config; with PyYAML and with the built-in
+// parser), then evaluate and make_results.py's root position table.
+TEST(CliEvaluate, ResultsScriptsTakeTheConfigsValidationClipsAndWriteRootTables) {
+  MOTRON_REQUIRE_CLI();
+  MOTRON_REQUIRE(run_shell("python3 -c pass").status == 0, "python3");
+  const std::string dir = scratch_dir("cli_results_scripts");
+  std::filesystem::create_directories(dir + "/a");
+  std::filesystem::create_directories(dir + "/b/sub");
+  std::filesystem::create_directories(dir + "/cfg");
+  write_walk_clip(dir + "/a");
+  std::ofstream(dir + "/b/sub/y_2.bvh.gz") << "x";
+  std::ofstream(dir + "/b/x_1.bvh") << "x";
+  std::ofstream(dir + "/b/readme.md") << "not a clip";
+  std::ofstream(dir + "/cfg/c.yaml")
+      << "model:\n  val_data: [wrong.bvh]  # not the train section\ntrain:\n  train_data:\n"
+         "    - ../b\n  val_data:\n    - ../a/walk_1.mclip   # a file\n    - \"../b\"\n"
+         "  seed: 3\n";
+  const std::string script = source_path("scripts/val_clips.py");
+  const std::string expect =
+      dir + "/a/walk_1.mclip\n" + dir + "/b/sub/y_2.bvh.gz\n" + dir + "/b/x_1.bvh\n";
+  const CliRun with_yaml = run_shell("python3 " + script + " " + dir + "/cfg/c.yaml");
+  EXPECT_EQ(with_yaml.status, 0) << with_yaml.out;
+  EXPECT_EQ(with_yaml.out, expect);
+  const CliRun plain =
+      run_shell("python3 -c \"import runpy, sys; sys.modules['yaml'] = None; sys.argv = ['v', '" +
+                dir + "/cfg/c.yaml']; runpy.run_path('" + script + "', run_name='__main__')\"");
+  EXPECT_EQ(plain.status, 0) << plain.out;
+  EXPECT_EQ(plain.out, expect);
+  // A missing entry names the config and the entry.
+  std::ofstream(dir + "/cfg/bad.yaml") << "train:\n  val_data: [../a/missing.bvh]\n";
+  const CliRun bad = run_shell("python3 " + script + " " + dir + "/cfg/bad.yaml");
+  EXPECT_EQ(bad.status, 1) << bad.out;
+  EXPECT_NE(bad.out.find("bad.yaml: train.val_data: ../a/missing.bvh: no such file"),
+            std::string::npos)
+      << bad.out;
+
+  // A position model with the full 1 s horizon on the walk clip (0.05 m per frame).
+  ModelConfig cfg;
+  cfg.history = 6;
+  cfg.horizon = 25;
+  cfg.latent = 5;
+  cfg.position = true;
+  cfg.encoder_hidden = cfg.bottleneck = cfg.decoder_hidden = cfg.output_size = 8;
+  Model<float> model(net_shape(cfg, h36m_skeleton()));
+  init_model(model, 12);
+  Checkpoint ck;
+  ck.model = cfg;
+  ck.skeleton = h36m_skeleton();
+  ck.params = params_to_blocks(model);
+  save_checkpoint(dir + "/p.ckpt", ck);
+  const CliRun ev = run_cli("evaluate --checkpoint " + dir + "/p.ckpt --data " + dir +
+                            "/a --protocol stride:10 --out " + dir + "/out");
+  ASSERT_EQ(ev.status, 0) << ev.out;
+  std::ofstream(dir + "/clips.txt") << with_yaml.out;
+  const CliRun mr = run_shell("python3 " + source_path("scripts/make_results.py") + " --h36m-256 " +
+                              dir + "/out --bandai " + dir + "/out --bandai-clips " + dir +
+                              "/clips.txt --out " + dir + "/R.md");
+  ASSERT_EQ(mr.status, 0) << mr.out;
+  const std::string md = read_file(dir + "/R.md");
+  EXPECT_NE(md.find("### Root position error (m), average"), std::string::npos) << md;
+  EXPECT_NE(md.find("on the 3 clips of `train.val_data`"), std::string::npos) << md;
+  // Steps 2, 4, 8, 10, 14, 18, 22, 25 at 25 Hz: holding still is 0.05 m behind per step.
+  EXPECT_NE(md.find("| hold still (zero velocity's root) | 0.100 | 0.200 | 0.400 | 0.500 | 0.700 | "
+                    "0.900 | 1.100 | 1.250 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| constant velocity (the last observed root velocity) | 0.000 | 0.000 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| W-Mean / constant velocity | - | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Motron W-Mean (pi-weighted mean of the modes' roots) | "), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| best of 5 modes | "), std::string::npos) << md;
 }
 
 // numpy's legacy RandomState(seed).randint(low, high) (spec 8 and 12.6), written out here

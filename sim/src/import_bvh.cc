@@ -10,6 +10,7 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -72,9 +73,30 @@ std::string assimp_message(const std::string& msg) {
   return m;
 }
 
+// assimp 5.2.5 reads "Frames: N" as unsigned and reserves N frames of keys before reading any:
+// "Frames: -2" asked for 48 GB (found by fuzz/fuzz_bvh). The count must be a whole number the
+// text can hold (each frame is at least one byte).
+void check_frame_count(const std::string& text, const std::string& path) {
+  const size_t motion = text.find("MOTION");
+  const size_t frames = motion == std::string::npos ? motion : text.find("Frames:", motion);
+  if (frames == std::string::npos) return;  // assimp reports the missing motion section
+  size_t begin = frames + 7;
+  while (begin < text.size() && (text[begin] == ' ' || text[begin] == '\t')) ++begin;
+  size_t end = begin;
+  while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
+  const long line = 1 + static_cast<long>(std::count(text.begin(), text.begin() + frames, '\n'));
+  const std::string word = text.substr(
+      begin, std::min<size_t>(text.find_first_of(" \t\r\n", begin), text.size()) - begin);
+  if (end == begin || end - begin > 12 ||
+      std::stoull(text.substr(begin, end - begin)) > text.size() - end)
+    throw file_error(path, line,
+                     "BVH 'Frames:' must be a frame count the file holds, not '" + word + "'");
+}
+
 }  // namespace
 
 Clip import_bvh_text(const std::string& text, const std::string& path) {
+  check_frame_count(text, path);
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
   const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "bvh");

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -118,6 +119,15 @@ TEST(ImportMalformed, EveryBadInputIsAnErrorNamingTheFile) {
   stretchy.replace(spine_x, 9, " 25.7357 ");
   write_file(dir + "/stretchy.bvh", stretchy);
   std::filesystem::create_directories(dir + "/folder.bvh");
+  // A frame count assimp would reserve memory for before reading a frame (fuzz/fuzz_bvh found
+  // "Frames: -2": 48 GB), and one larger than the file can hold.
+  const size_t frames_at = bvh.find("Frames:");
+  const size_t frames_end = bvh.find('\n', frames_at);
+  std::string negative_frames = bvh, huge_frames = bvh;
+  negative_frames.replace(frames_at, frames_end - frames_at, "Frames: -2");
+  huge_frames.replace(frames_at, frames_end - frames_at, "Frames: 4000000000");
+  write_file(dir + "/negative_frames.bvh", negative_frames);
+  write_file(dir + "/huge_frames.bvh", huge_frames);
 
   expect_error(dir + "/truncated.bvh", {dir + "/truncated.bvh", "end of file"});
   expect_error(dir + "/truncated_hierarchy.bvh", {dir + "/truncated_hierarchy.bvh"});
@@ -128,6 +138,11 @@ TEST(ImportMalformed, EveryBadInputIsAnErrorNamingTheFile) {
   expect_error(dir + "/empty.bvh", {dir + "/empty.bvh", "empty"});
   expect_error(dir + "/stretchy.bvh", {dir + "/stretchy.bvh", "'Spine'", "vary by 10"});
   expect_error(dir + "/folder.bvh", {dir + "/folder.bvh", "directory"});
+  const std::string frames_line =
+      ":" + std::to_string(1 + std::count(bvh.begin(), bvh.begin() + frames_at, '\n')) + ": ";
+  expect_error(dir + "/negative_frames.bvh", {dir + "/negative_frames.bvh" + frames_line,
+                                              "'Frames:' must be a frame count", "'-2'"});
+  expect_error(dir + "/huge_frames.bvh", {dir + "/huge_frames.bvh" + frames_line, "'4000000000'"});
   expect_error(dir + "/missing.bvh", {dir + "/missing.bvh", "no such file"});
 
   // H3.6M text: wrong column count (message names file AND line), NaN, inf, a word, empty,

@@ -78,6 +78,11 @@ void study_callback(const StudyArgs& a) {
     std::printf("study interrupted: run the same command again to continue\n");
     throw CLI::RuntimeError(130);
   }
+  if (!r.inputs_changed.empty()) {
+    std::printf("error: %s: %s; start the study again in a fresh --out folder\n", a.out.c_str(),
+                r.inputs_changed.c_str());
+    throw CLI::RuntimeError(1);
+  }
   if (!a.no_report && o.shard.count == 1) make_report(a.out, st.report.video);
   if (r.failed > 0) {
     std::printf("%d runs failed: see %s/runs.csv and runs/<id>/error.txt\n", r.failed,

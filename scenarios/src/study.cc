@@ -1,12 +1,18 @@
 #include "motron/scenarios/study.h"
 
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "motron/atomic_file.h"
 #include "motron/error.h"
+#include "motron/model/checkpoint.h"
 #include "motron/scenarios/scenario_yaml.h"
 #include "motron/scenarios/yaml_fields.h"
 
@@ -247,6 +253,11 @@ Study load_study(const std::string& path) {
   for (const Dim& d : dims) total *= d.size();
   if (total > 1000000) throw Error(path + ": the study expands to more than a million runs");
   const YAML::Node base = load_yaml_file(st.base_path);
+  std::vector<std::string> inputs;  // the files the runs read, first use first
+  const auto uses = [&inputs](const std::string& file) {
+    const std::string p = fs::absolute(file).lexically_normal().string();
+    if (std::find(inputs.begin(), inputs.end(), p) == inputs.end()) inputs.push_back(p);
+  };
   for (size_t i = 0; i < total; ++i) {
     StudyRun r;
     r.index = int(i);
@@ -271,6 +282,10 @@ Study load_study(const std::string& path) {
       r.safety = safety_rule_name(s.safety.rule);
       r.task = task_name(s.robot.task);
       r.seed = s.seed;
+      uses(s.human.clip);
+      if (s.human.humanoid != "auto") uses(s.human.humanoid);
+      uses(s.robot.model);
+      if (s.forecaster.kind == ForecasterKind::kMotron) uses(s.forecaster.checkpoint);
     } catch (const Error& e) {
       const std::string msg = e.what();
       const FieldLoc* b = blame(locs, msg);
@@ -294,7 +309,81 @@ Study load_study(const std::string& path) {
                   std::to_string(total) + ")");
   }
   f.finish();
+  for (const std::string& p : inputs) st.inputs.push_back(fingerprint_file(p));
   return st;
+}
+
+// ---- input fingerprints ----
+
+InputFile fingerprint_file(const std::string& path) {
+  InputFile f;
+  f.path = path;
+  struct stat sb {};
+  std::FILE* in = std::fopen(path.c_str(), "rb");
+  if (!in || fstat(fileno(in), &sb) != 0) {
+    if (in) std::fclose(in);
+    throw Error(path + ": cannot read this input file of the study");
+  }
+  std::vector<unsigned char> buf(size_t(1) << 20);
+  size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), in)) > 0) {
+    f.crc32 = crc32(buf.data(), n, f.crc32);
+    f.size += static_cast<long long>(n);
+  }
+  const bool bad = std::ferror(in) != 0;
+  std::fclose(in);
+  if (bad) throw Error(path + ": read error while fingerprinting this input file of the study");
+  std::tm tm{};
+  gmtime_r(&sb.st_mtim.tv_sec, &tm);
+  char when[64];
+  std::snprintf(when, sizeof when, "%04d-%02d-%02dT%02d:%02d:%02d.%09ldZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                static_cast<long>(sb.st_mtim.tv_nsec));
+  f.mtime = when;
+  return f;
+}
+
+namespace {
+
+// An input's path relative to the study's base scenario folder: the same file on another
+// machine (or the study folder moved with its inputs) has the same key.
+std::string input_key(const Study& st, const InputFile& f) {
+  if (st.base_path.empty()) return f.path;
+  return fs::path(f.path).lexically_relative(fs::path(st.base_path).parent_path()).string();
+}
+
+std::string crc_text(uint32_t c) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%08x", c);
+  return b;
+}
+
+}  // namespace
+
+std::string input_difference(const Study& recorded, const Study& now) {
+  for (const InputFile& a : recorded.inputs)
+    for (const InputFile& b : now.inputs) {
+      if (input_key(recorded, a) != input_key(now, b)) continue;
+      if (a.size == b.size && a.crc32 == b.crc32) break;
+      return b.path + " has changed since the study plan recorded it (" + std::to_string(a.size) +
+             " bytes, CRC-32 " + crc_text(a.crc32) + ", modified " + a.mtime + "; now " +
+             std::to_string(b.size) + " bytes, CRC-32 " + crc_text(b.crc32) + ", modified " +
+             b.mtime + "): the folder's runs would mix two versions of it";
+    }
+  return "";
+}
+
+std::string inputs_changed_since(const Study& study) {
+  Study now;
+  now.base_path = study.base_path;
+  for (const InputFile& f : study.inputs) {
+    try {
+      now.inputs.push_back(fingerprint_file(f.path));
+    } catch (const Error& e) {
+      return std::string(e.what()) + " (it was there when the study started)";
+    }
+  }
+  return input_difference(study, now);
 }
 
 // ---- plan.yaml ----
@@ -332,6 +421,17 @@ std::string plan_text(const Study& st, bool with_paths) {
     e << YAML::Key << "study_file" << YAML::Value << st.path;
     e << YAML::Key << "base_file" << YAML::Value << st.base_path;
     e << YAML::EndMap;
+    // Compared apart from the plan (input_difference), with a message naming the file.
+    e << YAML::Key << "inputs" << YAML::Value << YAML::BeginSeq;
+    for (const InputFile& f : st.inputs) {
+      e << YAML::BeginMap;
+      e << YAML::Key << "file" << YAML::Value << f.path;
+      e << YAML::Key << "size" << YAML::Value << f.size;
+      e << YAML::Key << "mtime" << YAML::Value << f.mtime;
+      e << YAML::Key << "crc32" << YAML::Value << crc_text(f.crc32);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
   }
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
@@ -383,9 +483,20 @@ Study parse_study_plan(const std::string& text, const std::string& where) {
       st.path = n["paths"]["study_file"].Scalar();
       st.base_path = n["paths"]["base_file"].Scalar();
     }
+    // Plans written before inputs were recorded have none: nothing to compare.
+    for (const YAML::Node& f : n["inputs"]) {
+      InputFile in;
+      in.path = f["file"].Scalar();
+      in.size = f["size"].as<long long>();
+      in.mtime = f["mtime"].Scalar();
+      in.crc32 = static_cast<uint32_t>(std::stoul(f["crc32"].Scalar(), nullptr, 16));
+      st.inputs.push_back(in);
+    }
     return st;
   } catch (const YAML::Exception& e) {
     throw Error(where + ": not a study plan (" + e.msg + ")");
+  } catch (const std::logic_error& e) {  // std::stoul of inputs.N.crc32
+    throw Error(where + ": not a study plan (an input's crc32 is not a hexadecimal number)");
   }
 }
 

@@ -235,6 +235,11 @@ void prepare_study_dir(const Study& study, const std::string& dir) {
       throw Error(dir + " holds a different study (" + old.name + ", " +
                   std::to_string(old.runs.size()) +
                   " runs; see its plan.yaml): use another --out folder, or delete it");
+    const std::string changed = input_difference(old, study);
+    if (!changed.empty())
+      throw Error(dir + ": " + changed +
+                  ". Put the recorded version back to continue this folder, or start the study "
+                  "in a fresh --out folder");
   }
   write_file_atomically(plan, study_plan_text(study));
 }
@@ -328,6 +333,9 @@ StudyOutcome run_study(const Study& study, const StudyOptions& opt) {
   }
   progress.end();
   write_study_tables(study, opt.out_dir);
+  // A file replaced while the study ran (workers read it when they start) leaves runs of two
+  // versions in the folder.
+  out.inputs_changed = inputs_changed_since(study);
   out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }
@@ -341,6 +349,10 @@ int merge_studies(const std::vector<std::string>& dirs, const std::string& out) 
       throw Error("merge: " + dirs[i] + " holds a different study than " + dirs[0] + " (" +
                   other.name + ", " + std::to_string(other.runs.size()) + " runs vs " + first.name +
                   ", " + std::to_string(first.runs.size()) + "; compare their plan.yaml)");
+    const std::string changed = input_difference(first, other);
+    if (!changed.empty())
+      throw Error("merge: " + dirs[i] + " was run with other input files than " + dirs[0] + ": " +
+                  changed);
   }
   prepare_study_dir(first, out);
   const fs::path out_abs = fs::weakly_canonical(out);

@@ -193,6 +193,61 @@ TEST(StudyCli, FailingRunIsRecordedAndTheStudyGoesOn) {
   EXPECT_NE(r.out.find("2 already finished, 1 to run"), std::string::npos) << r.out;
 }
 
+TEST(StudyCli, ResumeRefusesAChangedCheckpointOrClip) {
+  // One short Motron run on copies of the shipped model and clip: the plan records both, a
+  // resumed study with a file replaced in between is refused naming it, and the same contents
+  // (a fresh copy: another mtime) are accepted.
+  MOTRON_REQUIRE_CLI();
+  const std::string d = scratch_dir("study_inputs");
+  const std::string ckpt = d + "/model.ckpt", clip = d + "/walk.bvh.gz";
+  const auto copy = [](const std::string& from, const std::string& to) {
+    fs::copy_file(source_path(from), to, fs::copy_options::overwrite_existing);
+  };
+  copy("models/motron_sim_bandai.ckpt", ckpt);
+  copy("assets/mocap/dataset-2_walk_normal_001.bvh.gz", clip);
+  const std::string study = d + "/study.yaml";
+  std::ofstream(study) << "name: inputs\n"
+                       << "base: " << source_path("scenarios/examples/handover_walk.yaml") << "\n"
+                       << "overrides: {duration_ms: 400, forecaster.type: motron, "
+                       << "forecaster.checkpoint: " << ckpt << ", human.clip: " << clip << "}\n"
+                       << "seeds: [1]\n"
+                       << "report: {video: false}\n";
+  const std::string cmd = "study " + study + " --out " + d + "/out --no-report";
+  CliRun r = run_cli(cmd);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string plan = read_file(d + "/out/plan.yaml");
+  EXPECT_NE(plan.find("file: " + ckpt), std::string::npos) << plan;
+  EXPECT_NE(plan.find("size: " + std::to_string(fs::file_size(ckpt))), std::string::npos) << plan;
+  EXPECT_NE(plan.find("file: " + clip), std::string::npos) << plan;
+  r = run_cli(cmd);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("1 already finished, 0 to run"), std::string::npos) << r.out;
+
+  // Another model under the same name (same size: only the CRC-32 tells).
+  {
+    std::fstream f(ckpt, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(std::streamoff(fs::file_size(ckpt) / 2));
+    f.put('\x5a');
+  }
+  r = run_cli(cmd);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(ckpt + " has changed since the study plan recorded it"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("fresh --out folder"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(d + "/out/plan.yaml"), plan);  // the record is kept
+
+  // The same contents again (a new copy, another modification time): accepted.
+  copy("models/motron_sim_bandai.ckpt", ckpt);
+  r = run_cli(cmd);
+  EXPECT_EQ(r.status, 0) << r.out;
+
+  // The clip is a recorded input too.
+  std::ofstream(clip, std::ios::app) << "x";
+  r = run_cli(cmd);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(clip + " has changed"), std::string::npos) << r.out;
+}
+
 TEST(StudyCli, ReportPageHasInlinedPlotsAndTables) {
   MOTRON_REQUIRE_CLI();
   MOTRON_REQUIRE(std::system("gnuplot --version > /dev/null 2>&1") == 0,

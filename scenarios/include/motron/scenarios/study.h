@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,18 @@ struct StudyReportSpec {
   int video_run = -1;     // its index; -1 = the first motron run at the highest occlusion level
 };
 
+// A file that runs read (clip, Motron checkpoint, humanoid and robot MJCF) as it was when the
+// plan was written. A file replaced later (a re-exported model) would leave one study folder with
+// runs of two versions, so a resumed study refuses to continue (input_difference).
+struct InputFile {
+  std::string path;    // absolute
+  long long size = 0;  // bytes
+  std::string mtime;   // last modification, UTC (informational: copies differ in it)
+  uint32_t crc32 = 0;  // of the contents; with size, what is compared
+};
+// Reads the whole file; throws motron::Error naming it if it cannot be read.
+InputFile fingerprint_file(const std::string& path);
+
 struct Study {
   std::string name;
   std::string path;                 // the study file (as given)
@@ -45,6 +58,7 @@ struct Study {
   std::vector<std::string> fixed;   // the study's fixed overrides "field=value"
   std::vector<StudyRun> runs;
   StudyReportSpec report;
+  std::vector<InputFile> inputs;  // every file the runs read, in first-use order
 };
 
 // Reads and expands a study file; throws motron::Error "FILE:LINE: field ..." for any problem.
@@ -56,6 +70,13 @@ std::string study_plan_text(const Study& study);
 Study parse_study_plan(const std::string& text, const std::string& where);
 Study load_study_plan(const std::string& dir);  // DIR/plan.yaml
 bool same_plan(const Study& a, const Study& b);
+// The first input file of `recorded` whose current fingerprint in `now` differs in size or
+// CRC-32, as a message naming the file ("" when none does). Files are matched by their path
+// relative to each study's base scenario folder, so plans from other machines compare too.
+std::string input_difference(const Study& recorded, const Study& now);
+// Fingerprints `study`'s inputs again (the files as they are now) and compares: "" when none
+// changed, else the message of input_difference (or that a file cannot be read any more).
+std::string inputs_changed_since(const Study& study);
 
 // --shard I/N (1 <= I <= N) takes the runs with index % N == I - 1; "slurm" reads
 // SLURM_ARRAY_TASK_ID (0-based, or from SLURM_ARRAY_TASK_MIN) and SLURM_ARRAY_TASK_COUNT.

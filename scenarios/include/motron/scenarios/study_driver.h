@@ -24,16 +24,18 @@ struct StudyOptions {
 };
 
 struct StudyOutcome {
-  int total = 0;             // runs in the study
-  int selected = 0;          // ... in this shard
-  int already = 0;           // finished before this call
-  int finished = 0;          // finished by this call
-  int failed = 0;            // failed in this call
-  bool interrupted = false;  // SIGINT/SIGTERM: stopped early (rerun to continue)
+  int total = 0;               // runs in the study
+  int selected = 0;            // ... in this shard
+  int already = 0;             // finished before this call
+  int finished = 0;            // finished by this call
+  int failed = 0;              // failed in this call
+  bool interrupted = false;    // SIGINT/SIGTERM: stopped early (rerun to continue)
+  std::string inputs_changed;  // an input file changed during the study ("" = none), see study.h
   double wall_s = 0;
 };
 
-// Creates DIR and DIR/plan.yaml, or checks that an existing plan describes the same study.
+// Creates DIR and DIR/plan.yaml, or checks that an existing plan describes the same study and
+// that none of its input files (clip, checkpoint, ...) has changed since.
 void prepare_study_dir(const Study& study, const std::string& dir);
 
 // Runs the shard's unfinished runs, then writes runs.csv and results.csv.

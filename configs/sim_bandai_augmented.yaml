@@ -35,4 +35,5 @@ train:
   validate_every: 50
   val_batches: 4
   log_every: 25
-  out_dir: ../out/sim_bandai_augmented
+  # out_dir is taken relative to the working folder (run from the repository root).
+  out_dir: out/sim_bandai_augmented

@@ -61,10 +61,10 @@ train:
   # Node dropout (decision 12.4) so that an occluded joint (identity input) raises its own
   # predicted uncertainty instead of breaking the forecast; see models/README.md.
   node_dropout: 0.2
-  # Learning-rate schedule (docs/training.md): constant 1e-3, then halved every 3,000 iterations
-  # from iteration 5,000 on.
-  lr_decay_start: 5000
-  lr_half_life: 3000
+  # Learning-rate schedule (docs/training.md): constant 1e-3, then halved every 1,500 iterations
+  # from iteration 4,500 on (sized for a session's worth of background training).
+  lr_decay_start: 4500
+  lr_half_life: 1500
   seed: 52345
   threads: 2
   checkpoint_every: 250

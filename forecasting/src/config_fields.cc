@@ -61,7 +61,9 @@ std::vector<ConfigField> train_config_fields(TrainConfig& c) {
       {"validate_every", F::kLong, &c.validate_every, false, "iterations between validations"},
       {"val_batches", F::kInt, &c.val_batches, false, "fixed validation batches"},
       {"log_every", F::kLong, &c.log_every, false, "iterations between progress lines"},
-      {"out_dir", F::kString, &c.out_dir, false, "output folder (relative to the config file)"},
+      {"out_dir", F::kString, &c.out_dir, false,
+       "output folder (relative to the working folder; data paths are relative to the config "
+       "file)"},
   };
 }
 

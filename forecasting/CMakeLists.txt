@@ -4,6 +4,7 @@ add_library(motron_forecasting
   src/skeleton.cc
   src/clip.cc
   src/atomic_file.cc
+  src/io/binary_io.cc
   src/clip_ops.cc
   src/clip_io.cc
   src/mixture_loss.cc

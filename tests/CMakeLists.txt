@@ -110,6 +110,11 @@ motron_add_test(test_clip_ops_io
   SOURCES forecasting/test_clip_ops.cc forecasting/test_clip_io.cc
   LIBS motron_forecasting)
 
+# The shared little-endian layer; links zlib only to prove the hand-written CRC-32 equals it.
+motron_add_test(test_binary_io
+  SOURCES forecasting/test_binary_io.cc
+  LIBS motron_forecasting ZLIB::ZLIB)
+
 motron_add_test(test_sim_import_bvh
   SOURCES sim/test_import_bvh.cc
   LIBS motron_sim)

@@ -10,6 +10,7 @@
 
 #include "motron/atomic_file.h"
 #include "motron/error.h"
+#include "motron/io/binary_io.h"
 #include "motron/model/config_fields.h"
 
 namespace motron {
@@ -22,100 +23,7 @@ constexpr uint32_t kFlagTrainingState = 1u;
 // Kinds of a configuration value in the file (stable numbers: part of the format).
 enum FileKind : uint8_t { kF64 = 0, kI64 = 1, kU64 = 2, kBool = 3, kStr = 4, kStrList = 5 };
 
-class Writer {
- public:
-  std::vector<uint8_t> buf;
-  void u8(uint8_t v) { buf.push_back(v); }
-  void u32(uint32_t v) {
-    for (int i = 0; i < 4; ++i) buf.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void u64(uint64_t v) {
-    for (int i = 0; i < 8; ++i) buf.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void i32(int32_t v) { u32(static_cast<uint32_t>(v)); }
-  void i64(int64_t v) { u64(static_cast<uint64_t>(v)); }
-  void f64(double v) {
-    uint64_t b;
-    std::memcpy(&b, &v, 8);
-    u64(b);
-  }
-  void f32s(const float* v, size_t n) {
-    for (size_t i = 0; i < n; ++i) {
-      uint32_t b;
-      std::memcpy(&b, &v[i], 4);
-      u32(b);
-    }
-  }
-  void str(const std::string& s) {
-    u32(static_cast<uint32_t>(s.size()));
-    buf.insert(buf.end(), s.begin(), s.end());
-  }
-};
-
-class Reader {
- public:
-  Reader(const std::vector<uint8_t>& b, size_t end, const std::string& path)
-      : buf_(b), end_(end), path_(path) {}
-  size_t pos = 0;
-
-  [[noreturn]] void corrupt(const std::string& what) const {
-    throw file_error(path_, 0,
-                     "corrupted checkpoint: " + what + " (at byte " + std::to_string(pos) + ")");
-  }
-  void need(size_t n) {
-    if (n > end_ - pos) corrupt("record runs past the end of the data");
-  }
-  uint8_t u8() {
-    need(1);
-    return buf_[pos++];
-  }
-  uint32_t u32() {
-    need(4);
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(buf_[pos + i]) << (8 * i);
-    pos += 4;
-    return v;
-  }
-  uint64_t u64() {
-    need(8);
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(buf_[pos + i]) << (8 * i);
-    pos += 8;
-    return v;
-  }
-  int32_t i32() { return static_cast<int32_t>(u32()); }
-  int64_t i64() { return static_cast<int64_t>(u64()); }
-  double f64() {
-    const uint64_t b = u64();
-    double v;
-    std::memcpy(&v, &b, 8);
-    return v;
-  }
-  template <typename Vector>  // std::vector<float> or AlignedVector<float>
-  void f32s(Vector& out, uint64_t n) {
-    if (n > (end_ - pos) / 4)
-      corrupt("array of " + std::to_string(n) + " floats runs past the end");
-    out.resize(n);
-    for (uint64_t i = 0; i < n; ++i) {
-      const uint32_t b = u32();
-      std::memcpy(&out[i], &b, 4);
-    }
-  }
-  std::string str() {
-    const uint32_t n = u32();
-    need(n);
-    std::string s(reinterpret_cast<const char*>(buf_.data() + pos), n);
-    pos += n;
-    return s;
-  }
-
- private:
-  const std::vector<uint8_t>& buf_;
-  size_t end_;
-  const std::string& path_;
-};
-
-void write_fields(Writer& w, const std::vector<ConfigField>& fields) {
+void write_fields(BinaryWriter& w, const std::vector<ConfigField>& fields) {
   w.u32(static_cast<uint32_t>(fields.size()));
   for (const ConfigField& f : fields) {
     w.str(f.name);
@@ -176,12 +84,12 @@ uint8_t file_kind(ConfigField::Kind k) {
 
 // Fields absent from the file keep their defaults (files from older builds); unknown fields mean
 // the file was written by a newer build and are refused rather than silently dropped.
-void read_fields(Reader& r, std::vector<ConfigField> fields, const char* section,
+void read_fields(BinaryReader& r, std::vector<ConfigField> fields, const char* section,
                  const std::string& path) {
-  const uint32_t n = r.u32();
+  const uint32_t n = r.count("config field count", 1u << 16, 6);
   for (uint32_t i = 0; i < n; ++i) {
-    const std::string key = r.str();
-    const uint8_t kind = r.u8();
+    const std::string key = r.str("config field name");
+    const uint8_t kind = r.u8("config field kind");
     ConfigField* f = nullptr;
     for (ConfigField& c : fields)
       if (key == c.name) f = &c;
@@ -193,28 +101,28 @@ void read_fields(Reader& r, std::vector<ConfigField> fields, const char* section
       r.corrupt(std::string(section) + " field '" + key + "' has the wrong value kind");
     switch (f->kind) {
       case ConfigField::kDouble:
-        *static_cast<double*>(f->ptr) = r.f64();
+        *static_cast<double*>(f->ptr) = r.f64("config value");
         break;
       case ConfigField::kInt:
-        *static_cast<int*>(f->ptr) = static_cast<int>(r.i64());
+        *static_cast<int*>(f->ptr) = static_cast<int>(r.i64("config value"));
         break;
       case ConfigField::kLong:
-        *static_cast<long*>(f->ptr) = static_cast<long>(r.i64());
+        *static_cast<long*>(f->ptr) = static_cast<long>(r.i64("config value"));
         break;
       case ConfigField::kUInt64:
-        *static_cast<unsigned long long*>(f->ptr) = r.u64();
+        *static_cast<unsigned long long*>(f->ptr) = r.u64("config value");
         break;
       case ConfigField::kBool:
-        *static_cast<bool*>(f->ptr) = r.u8() != 0;
+        *static_cast<bool*>(f->ptr) = r.u8("config value") != 0;
         break;
       case ConfigField::kString:
-        *static_cast<std::string*>(f->ptr) = r.str();
+        *static_cast<std::string*>(f->ptr) = r.str("config value");
         break;
       case ConfigField::kStringList: {
         auto& v = *static_cast<std::vector<std::string>*>(f->ptr);
-        const uint32_t m = r.u32();
+        const uint32_t m = r.count("string list length", 1u << 20, 4);
         v.clear();
-        for (uint32_t k = 0; k < m; ++k) v.push_back(r.str());
+        for (uint32_t k = 0; k < m; ++k) v.push_back(r.str("config value"));
         break;
       }
     }
@@ -228,22 +136,6 @@ std::string hex64(uint64_t v) {
 }
 
 }  // namespace
-
-uint32_t crc32(const void* data, size_t size, uint32_t crc) {
-  static const auto table = [] {
-    std::vector<uint32_t> t(256);
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  const uint8_t* p = static_cast<const uint8_t*>(data);
-  crc = ~crc;
-  for (size_t i = 0; i < size; ++i) crc = table[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
-}
 
 int64_t Checkpoint::num_parameters() const {
   int64_t n = 0;
@@ -262,8 +154,8 @@ void save_checkpoint(const std::string& path, const Checkpoint& ckpt) {
     throw file_error(path, 0,
                      "checkpoint iteration " + std::to_string(ckpt.iteration) +
                          " (expected -1 for unknown or a count)");
-  Writer w;
-  w.buf.insert(w.buf.end(), kCheckpointMagic, kCheckpointMagic + 8);
+  BinaryWriter w;
+  w.raw(kCheckpointMagic, 8);
   w.u32(kCheckpointVersion);
   w.u32(ckpt.has_training_state ? kFlagTrainingState : 0u);
   w.u64(0);  // total length, patched below
@@ -274,18 +166,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& ckpt) {
   write_fields(w, model_config_fields(model));
   write_fields(w, train_config_fields(train));
 
-  const Skeleton& s = ckpt.skeleton;
-  s.validate();
-  w.str(s.name);
-  w.u32(static_cast<uint32_t>(s.num_joints()));
-  for (int j = 0; j < s.num_joints(); ++j) {
-    w.str(s.joints[j]);
-    w.i32(s.parents[j]);
-    for (int a = 0; a < 3; ++a) w.f64(s.offsets[j][a]);
-    w.u8(s.is_static[j] ? 1 : 0);
-    w.i32(s.mirror[j]);
-  }
-  w.u64(s.signature());
+  write_skeleton_record(w, ckpt.skeleton);
 
   w.u32(static_cast<uint32_t>(ckpt.params.size()));
   for (const TensorBlock& b : ckpt.params) {
@@ -321,19 +202,17 @@ void save_checkpoint(const std::string& path, const Checkpoint& ckpt) {
     w.str(t.rng_state);
   }
 
-  const uint64_t total = w.buf.size() + 4;
-  for (int i = 0; i < 8; ++i) w.buf[16 + i] = static_cast<uint8_t>(total >> (8 * i));
-  w.u32(crc32(w.buf.data(), w.buf.size()));
+  w.patch_u64(16, w.size() + 4);
+  w.crc32_trailer();
 
   // Atomic: a reader (or a crash) never sees a half-written checkpoint.
-  write_file_atomically(path,
-                        std::string(reinterpret_cast<const char*>(w.buf.data()), w.buf.size()));
+  write_file_atomically(path, w.take());
 }
 
 Checkpoint load_checkpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw file_error(path, 0, "cannot open checkpoint");
-  std::vector<uint8_t> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const size_t size = buf.size();
 
   if (size >= 8 && std::memcmp(buf.data(), kCheckpointMagic, 8) != 0)
@@ -342,11 +221,11 @@ Checkpoint load_checkpoint(const std::string& path) {
     throw file_error(
         path, 0,
         "truncated checkpoint: " + std::to_string(size) + " bytes, shorter than the header");
-  Reader hr(buf, kHeaderSize, path);
-  hr.pos = 8;
-  const uint32_t version = hr.u32();
-  const uint32_t flags = hr.u32();
-  const uint64_t total = hr.u64();
+  BinaryReader r(buf.data(), size, path, "checkpoint");
+  r.seek(8);
+  const uint32_t version = r.u32("format_version");
+  const uint32_t flags = r.u32("flags");
+  const uint64_t total = r.u64("total_length");
   if (version < 1 || version > kCheckpointVersion)
     throw file_error(path, 0,
                      "checkpoint format version " + std::to_string(version) +
@@ -359,8 +238,10 @@ Checkpoint load_checkpoint(const std::string& path) {
     throw file_error(path, 0,
                      "corrupted checkpoint: " + std::to_string(size - total) +
                          " unexpected bytes after the end");
+  // Versions 1 and 2 end in the same CRC-32 trailer.
   uint32_t stored = 0;
-  for (int i = 0; i < 4; ++i) stored |= static_cast<uint32_t>(buf[size - 4 + i]) << (8 * i);
+  for (int i = 0; i < 4; ++i)
+    stored |= static_cast<uint32_t>(static_cast<uint8_t>(buf[size - 4 + i])) << (8 * i);
   const uint32_t actual = crc32(buf.data(), size - 4);
   if (stored != actual) {
     char msg[96];
@@ -373,73 +254,50 @@ Checkpoint load_checkpoint(const std::string& path) {
 
   Checkpoint c;
   c.format_version = version;
-  Reader r(buf, size - 4, path);
-  r.pos = kHeaderSize;
+  r.set_end(size - 4);
   if (version >= 2) {
-    c.iteration = r.i64();
+    c.iteration = r.i64("iteration");
     if (c.iteration < -1) r.corrupt("iteration " + std::to_string(c.iteration));
   }
   read_fields(r, model_config_fields(c.model), "model", path);
   read_fields(r, train_config_fields(c.train), "train", path);
+  c.skeleton = read_skeleton_record(r);
 
-  Skeleton& s = c.skeleton;
-  s.name = r.str();
-  const uint32_t J = r.u32();
-  if (J > (size - r.pos) / 25) r.corrupt("implausible joint count " + std::to_string(J));
-  for (uint32_t j = 0; j < J; ++j) {
-    s.joints.push_back(r.str());
-    s.parents.push_back(r.i32());
-    Vec3d o;
-    for (int a = 0; a < 3; ++a) o[a] = r.f64();
-    s.offsets.push_back(o);
-    s.is_static.push_back(r.u8() != 0);
-    s.mirror.push_back(r.i32());
-  }
-  const uint64_t sig = r.u64();
-  try {
-    s.validate();
-  } catch (const Error& e) {
-    r.corrupt(e.what());
-  }
-  if (sig != s.signature())
-    r.corrupt("skeleton signature " + hex64(sig) + " does not match its joints (" +
-              hex64(s.signature()) + ")");
-
-  const uint32_t nblocks = r.u32();
+  const uint32_t nblocks = r.count("parameter block count", 1u << 20, 4 + 4 + 8);
   for (uint32_t i = 0; i < nblocks; ++i) {
     TensorBlock b;
-    b.name = r.str();
-    const uint32_t nd = r.u32();
+    b.name = r.str("block_name");
+    const uint32_t nd = r.u32("block_ndim");
     if (nd > 8) r.corrupt("block '" + b.name + "' has " + std::to_string(nd) + " dimensions");
     int64_t count = 1;
     for (uint32_t d = 0; d < nd; ++d) {
-      const int64_t dim = r.i64();
+      const int64_t dim = r.i64("block_dim");
       if (dim < 0 || dim > (int64_t(1) << 40)) r.corrupt("block '" + b.name + "' bad shape");
       b.shape.push_back(dim);
       count *= dim;
     }
-    const uint64_t n = r.u64();
+    const uint64_t n = r.u64("block_size");
     if (static_cast<int64_t>(n) != count)
       r.corrupt("block '" + b.name + "' has " + std::to_string(n) + " values for its shape");
-    r.f32s(b.data, n);
+    r.f32s(b.data, n, "block_values");
     c.params.push_back(std::move(b));
   }
 
   if (flags & kFlagTrainingState) {
     c.has_training_state = true;
     TrainingState& t = c.training;
-    t.iteration = r.i64();
-    t.epoch = r.i64();
-    t.cursor = r.i64();
-    t.num_windows = r.i64();
-    t.best_val_loss = r.f64();
-    t.best_iteration = r.i64();
-    t.elapsed_seconds = r.f64();
-    t.optimizer.step = r.i64();
-    r.f32s(t.optimizer.m, r.u64());
-    r.f32s(t.optimizer.v, r.u64());
-    r.f32s(t.optimizer.v_max, r.u64());
-    t.rng_state = r.str();
+    t.iteration = r.i64("iteration");
+    t.epoch = r.i64("epoch");
+    t.cursor = r.i64("cursor");
+    t.num_windows = r.i64("num_windows");
+    t.best_val_loss = r.f64("best_val_loss");
+    t.best_iteration = r.i64("best_iteration");
+    t.elapsed_seconds = r.f64("elapsed_seconds");
+    t.optimizer.step = r.i64("adam_step");
+    r.f32s(t.optimizer.m, r.u64("adam_m_size"), "adam_m");
+    r.f32s(t.optimizer.v, r.u64("adam_v_size"), "adam_v");
+    r.f32s(t.optimizer.v_max, r.u64("adam_v_max_size"), "adam_v_max");
+    t.rng_state = r.str("rng_state");
     const size_t np = static_cast<size_t>(c.num_parameters());
     if (t.optimizer.m.size() != np || t.optimizer.v.size() != np ||
         (!t.optimizer.v_max.empty() && t.optimizer.v_max.size() != np))
@@ -449,7 +307,7 @@ Checkpoint load_checkpoint(const std::string& path) {
       r.corrupt("iteration " + std::to_string(c.iteration) + " differs from the training state's " +
                 std::to_string(t.iteration));
   }
-  if (r.pos != size - 4) r.corrupt("unexpected data after the last record");
+  if (r.remaining() != 0) r.corrupt("unexpected data after the last record");
   return c;
 }
 

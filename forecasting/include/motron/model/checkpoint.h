@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "motron/io/binary_io.h"  // crc32, the checksum of the format
 #include "motron/model/adamw.h"
 #include "motron/model/config.h"
 #include "motron/skeleton.h"
@@ -68,9 +69,5 @@ Checkpoint load_checkpoint(const std::string& path);
 // Throws motron::Error naming `path` if the checkpoint was trained for a different skeleton
 // (compared by signature), e.g. before running it on a clip or resuming with another config.
 void require_skeleton(const Checkpoint& ckpt, const Skeleton& expected, const std::string& path);
-
-// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as zlib's crc32; written here because
-// the forecasting layer may not depend on zlib. `crc` chains calls (start with 0).
-uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);
 
 }  // namespace motron

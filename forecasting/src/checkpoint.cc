@@ -274,6 +274,10 @@ Checkpoint load_checkpoint(const std::string& path) {
       const int64_t dim = r.i64("block_dim");
       if (dim < 0 || dim > (int64_t(1) << 40)) r.corrupt("block '" + b.name + "' bad shape");
       b.shape.push_back(dim);
+      // Every value takes 4 bytes of the file; checked before multiplying, since the product of
+      // up to 8 dimensions of 2^40 overflows int64 (found by fuzz/fuzz_checkpoint).
+      if (dim > 0 && count > static_cast<int64_t>(size / 4) / dim)
+        r.corrupt("block '" + b.name + "' has a shape with more values than the file holds");
       count *= dim;
     }
     const uint64_t n = r.u64("block_size");

@@ -1,6 +1,7 @@
 // Checkpoint round trip and every loader failure (truncated, corrupted, version, magic, skeleton).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -163,6 +164,28 @@ TEST(Checkpoint, CorruptedByteFailsTheChecksum) {
   b.push_back(0);
   write_bytes(p, b);
   EXPECT_NE(load_error(p).find("corrupted"), std::string::npos);
+}
+
+// Found by fuzz/fuzz_checkpoint (docs/FUZZING.md): two dimensions of 2^40 (each within the
+// per-dimension bound) overflowed the int64 value count, undefined behaviour, before any check.
+TEST(Checkpoint, ShapeWithMoreValuesThanTheFileIsRefused) {
+  const std::string p = test::scratch_dir("checkpoint_shape") + "/c.bin";
+  save_checkpoint(p, sample_checkpoint());
+  std::vector<uint8_t> b = read_bytes(p);
+  const std::string name = "enc0.G";  // shape {3, 3}
+  const auto at = std::search(b.begin(), b.end(), name.begin(), name.end());
+  ASSERT_NE(at, b.end());
+  const size_t dims = size_t(at - b.begin()) + name.size() + 4;  // after the name and ndim
+  for (size_t d = 0; d < 2; ++d)
+    for (int i = 0; i < 8; ++i) b[dims + 8 * d + i] = uint8_t((int64_t(1) << 40) >> (8 * i));
+  const uint32_t crc = crc32(b.data(), b.size() - 4);
+  for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = uint8_t(crc >> (8 * i));
+  write_bytes(p, b);
+  const std::string e = load_error(p);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("block 'enc0.G' has a shape with more values than the file holds"),
+            std::string::npos)
+      << e;
 }
 
 TEST(Checkpoint, OtherVersionAndOtherMagicAreRefused) {

@@ -275,7 +275,7 @@ Checkpoint load_checkpoint(const std::string& path) {
       if (dim < 0 || dim > (int64_t(1) << 40)) r.corrupt("block '" + b.name + "' bad shape");
       b.shape.push_back(dim);
       // Every value takes 4 bytes of the file; checked before multiplying, since the product of
-      // up to 8 dimensions of 2^40 overflows int64 (found by fuzz/fuzz_checkpoint).
+      // up to 8 dimensions of 2^40 overflows int64 (found writing fuzz/fuzz_checkpoint).
       if (dim > 0 && count > static_cast<int64_t>(size / 4) / dim)
         r.corrupt("block '" + b.name + "' has a shape with more values than the file holds");
       count *= dim;

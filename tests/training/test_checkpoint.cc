@@ -166,8 +166,9 @@ TEST(Checkpoint, CorruptedByteFailsTheChecksum) {
   EXPECT_NE(load_error(p).find("corrupted"), std::string::npos);
 }
 
-// Found by fuzz/fuzz_checkpoint (docs/FUZZING.md): two dimensions of 2^40 (each within the
-// per-dimension bound) overflowed the int64 value count, undefined behaviour, before any check.
+// Found while writing fuzz/fuzz_checkpoint (docs/FUZZING.md; the harness aborts on it): two
+// dimensions of 2^40 (each within the per-dimension bound) overflowed the int64 value count,
+// undefined behaviour, before any check.
 TEST(Checkpoint, ShapeWithMoreValuesThanTheFileIsRefused) {
   const std::string p = test::scratch_dir("checkpoint_shape") + "/c.bin";
   save_checkpoint(p, sample_checkpoint());

@@ -115,6 +115,11 @@ motron_add_test(test_binary_io
   SOURCES forecasting/test_binary_io.cc
   LIBS motron_forecasting ZLIB::ZLIB)
 
+# Atomic file writers, whole-file and streaming (the video writer's).
+motron_add_test(test_atomic_file
+  SOURCES forecasting/test_atomic_file.cc
+  LIBS motron_forecasting)
+
 motron_add_test(test_sim_import_bvh
   SOURCES sim/test_import_bvh.cc
   LIBS motron_sim)

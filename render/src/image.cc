@@ -1,49 +1,14 @@
 #include "motron/render/image.h"
 
 #include <lodepng.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <filesystem>
 
+#include "motron/atomic_file.h"
 #include "motron/error.h"
 
 namespace motron::render {
-
-void write_file_atomic(const std::string& path, const void* bytes, size_t size) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
-  const int fd = mkstemp(tmpl.data());
-  if (fd < 0) throw Error(path + ": cannot create a temporary file: " + std::strerror(errno));
-  const auto* p = static_cast<const uint8_t*>(bytes);
-  size_t left = size;
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmpl.c_str());
-      throw Error(path + ": write failed: " + why);
-    }
-    p += n;
-    left -= size_t(n);
-  }
-  // mkstemp creates 0600 files; images are meant to be shared like any other output.
-  fchmod(fd, 0644);
-  if (::close(fd) != 0 || std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmpl.c_str());
-    throw Error(path + ": cannot write: " + why);
-  }
-}
 
 std::vector<uint8_t> encode_png(const Image& img) {
   std::vector<uint8_t> png;
@@ -55,7 +20,7 @@ std::vector<uint8_t> encode_png(const Image& img) {
 
 void write_png(const std::string& path, const Image& img) {
   const std::vector<uint8_t> png = encode_png(img);
-  write_file_atomic(path, png.data(), png.size());
+  write_file_atomically(path, png.data(), png.size());
 }
 
 Image read_png(const std::string& path) {

@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
+#include "motron/atomic_file.h"
 #include "motron/error.h"
 
 namespace motron::render {
@@ -69,18 +71,16 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
                 std::to_string(width) + "x" + std::to_string(height));
   }
   if (!(fps > 0)) throw Error(path + ": video frame rate must be positive");
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const std::string stem = "." + target.filename().string() + "." + std::to_string(::getpid());
-  tmp_path_ = (dir / (stem + ".tmp")).string();
-  log_path_ = (dir / (stem + ".log")).string();
+  // ffmpeg writes (and, for +faststart, rewrites) the temporary file of an atomic writer, which
+  // close() commits: fsync and rename, so the video appears only when it is complete.
+  out_ = std::make_unique<AtomicFileWriter>(path);
+  log_path_ = out_->temp_path() + ".log";
   std::ostringstream cmd;
   cmd << shell_quote(ffmpeg) << " -nostdin -hide_banner -loglevel error -y -f rawvideo"
       << " -pix_fmt rgb24 -s " << width << "x" << height << " -framerate " << fps << " -i -"
       << " -an -c:v libx264 -preset " << shell_quote(x264_preset) << " -crf " << crf
-      << " -pix_fmt yuv420p -movflags +faststart -f mp4 " << shell_quote(tmp_path_) << " 2> "
-      << shell_quote(log_path_);
+      << " -pix_fmt yuv420p -movflags +faststart -f mp4 " << shell_quote(out_->temp_path())
+      << " 2> " << shell_quote(log_path_);
   // A dead ffmpeg must surface as a write error, not kill the program with SIGPIPE.
   ::signal(SIGPIPE, SIG_IGN);
   pipe_ = ::popen(cmd.str().c_str(), "w");
@@ -91,9 +91,9 @@ VideoWriter::~VideoWriter() {
   if (pipe_) {
     ::pclose(pipe_);
     std::error_code ec;
-    std::filesystem::remove(tmp_path_, ec);
     std::filesystem::remove(log_path_, ec);
   }
+  // out_ (not committed) removes the temporary video.
 }
 
 void VideoWriter::write(const Image& frame) {
@@ -116,11 +116,10 @@ void VideoWriter::close() {
   std::error_code ec;
   std::filesystem::remove(log_path_, ec);
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::filesystem::remove(tmp_path_, ec);
+    out_->abandon();
     throw Error(path_ + ": ffmpeg failed (status " + std::to_string(status) + "): " + log);
   }
-  std::filesystem::rename(tmp_path_, path_, ec);
-  if (ec) throw Error(path_ + ": cannot rename the finished video: " + ec.message());
+  out_->commit();
 }
 
 }  // namespace motron::render

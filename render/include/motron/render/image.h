@@ -19,13 +19,9 @@ struct Image {
   const uint8_t* pixel(int x, int y) const { return rgb.data() + (size_t(y) * width + x) * 3; }
 };
 
-// Writes `bytes` to `path` atomically: a temporary file in the same folder, then rename.
-// Throws motron::Error naming the file on failure.
-void write_file_atomic(const std::string& path, const void* bytes, size_t size);
-
 // PNG encoding (takes 25-35 ms at 640x480: never use it on the video path).
 std::vector<uint8_t> encode_png(const Image& img);
-void write_png(const std::string& path, const Image& img);  // atomic
+void write_png(const std::string& path, const Image& img);  // atomic (motron/atomic_file.h)
 Image read_png(const std::string& path);                    // throws motron::Error
 
 struct ImageDiff {

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 
+#include "motron/atomic_file.h"
 #include "motron/render/image.h"
 
 namespace motron::render {
@@ -18,7 +20,7 @@ class VideoWriter {
   // Starts ffmpeg writing `path` (H.264, yuv420p, `fps` frames a second, `crf` quality). The
   // frame size must be even (yuv420p needs it). Throws motron::Error with a clear message if
   // ffmpeg is missing or cannot start. The file appears only when close() succeeds (ffmpeg
-  // writes a temporary file in the same folder, renamed at the end).
+  // writes the temporary file of an AtomicFileWriter in the same folder, committed at the end).
   VideoWriter(const std::string& path, int width, int height, double fps, int crf = 23,
               const std::string& x264_preset = "veryfast");
   ~VideoWriter();  // abandons an unclosed video (removes the temporary file)
@@ -30,7 +32,8 @@ class VideoWriter {
   int frames_written() const { return frames_; }
 
  private:
-  std::string path_, tmp_path_, log_path_;
+  std::string path_, log_path_;
+  std::unique_ptr<AtomicFileWriter> out_;
   int width_, height_;
   FILE* pipe_ = nullptr;
   int frames_ = 0;

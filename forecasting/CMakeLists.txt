@@ -1,4 +1,4 @@
-# The MuJoCo-free core: SO(3) maths, skeleton, clip, kinematics, the forecaster and its metrics.
+# The MuJoCo-free core: SO(3) maths, skeleton, clip, kinematics, the Motron network and its metrics.
 # Eigen and the standard library only, so it can be embedded on a robot.
 add_library(motron_forecasting
   src/skeleton.cc
@@ -7,20 +7,25 @@ add_library(motron_forecasting
   src/io/binary_io.cc
   src/clip_ops.cc
   src/clip_io.cc
-  src/mixture_loss.cc
-  src/distribution.cc
-  src/adamw.cc
-  src/config_fields.cc
-  src/checkpoint.cc
-  src/train_rng.cc
-  src/training_batch.cc
-  src/model_setup.cc
-  src/trainer.cc
-  src/model_params.cc
-  src/network.cc
+  src/visibility_mask.cc
 )
 target_include_directories(motron_forecasting PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_forecasting PUBLIC Eigen3::Eigen)
+
+# The Motron network, its loss, optimiser, checkpoints and training loop (include/motron/model/).
+target_sources(motron_forecasting PRIVATE
+  src/model/mixture_loss.cc
+  src/model/distribution.cc
+  src/model/adamw.cc
+  src/model/config_fields.cc
+  src/model/checkpoint.cc
+  src/model/train_rng.cc
+  src/model/training_batch.cc
+  src/model/model_setup.cc
+  src/model/trainer.cc
+  src/model/params.cc
+  src/model/network.cc
+)
 
 # Metrics, baselines, test-window protocols and the evaluator (spec 8).
 target_sources(motron_forecasting PRIVATE
@@ -36,6 +41,3 @@ target_sources(motron_forecasting PRIVATE
   src/eval/motron_forecaster.cc
   src/eval/streaming_forecaster.cc
 )
-
-# Stored visibility masks of augmented training sets (docs/augmentation.md).
-target_sources(motron_forecasting PRIVATE src/visibility_mask.cc)

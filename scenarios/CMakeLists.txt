@@ -16,6 +16,7 @@ add_library(motron_scenarios
   src/occlusion_rotation_noise.cc
   src/scenario_yaml.cc
   src/scene.cc
+  src/mjcf_text.cc
   src/geometry.cc
   src/safety.cc
   src/task_control.cc

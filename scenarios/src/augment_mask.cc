@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "mjcf_text.h"
 #include "motron/error.h"
 #include "motron/model/train_rng.h"
 #include "motron/scenarios/augment.h"
@@ -16,17 +17,6 @@
 namespace motron::scenarios {
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
-std::string vec(const Vec3d& v) {
-  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
-}
 
 double draw(TrainRng& rng, const Range& r) {
   return r.lo + (r.hi - r.lo) * rng.uniform01();
@@ -42,7 +32,7 @@ uint64_t mix(uint64_t seed, uint64_t k) {
 }
 
 // The humanoid of the clip (prefix "human/", floor and light) plus the obstacles as static
-// boxes/cylinders/spheres like a scenario's (scene.cc), which block the rays.
+// boxes/cylinders/spheres exactly as a scenario's (mjcf_text.h), which block the rays.
 sim::ModelPtr compose_scene(const Clip& clip, const std::vector<ObstacleSpec>& obstacles) {
   sim::HumanoidOptions ho;
   ho.prefix = "human/";
@@ -51,24 +41,7 @@ sim::ModelPtr compose_scene(const Clip& clip, const std::vector<ObstacleSpec>& o
   tinyxml2::XMLDocument doc;
   doc.Parse(sim::humanoid_mjcf(clip.skeleton, ho).c_str());
   tinyxml2::XMLElement* worldbody = doc.FirstChildElement("mujoco")->FirstChildElement("worldbody");
-  for (const ObstacleSpec& o : obstacles) {
-    tinyxml2::XMLElement* b = doc.NewElement("body");
-    b->SetAttribute("name", ("obstacle/" + o.name).c_str());
-    b->SetAttribute("pos", vec(o.position).c_str());
-    b->SetAttribute("quat",
-                    (num(std::cos(o.yaw / 2)) + " 0 0 " + num(std::sin(o.yaw / 2))).c_str());
-    tinyxml2::XMLElement* g = doc.NewElement("geom");
-    g->SetAttribute("name", ("obstacle/" + o.name).c_str());
-    g->SetAttribute("type", o.shape.c_str());
-    const Vec3d& z = o.size;
-    g->SetAttribute("size", (o.shape == "sphere"     ? num(z.x())
-                             : o.shape == "cylinder" ? num(z.x()) + " " + num(z.z())
-                                                     : vec(z))
-                                .c_str());
-    g->SetAttribute("rgba", "0.55 0.45 0.35 1");
-    b->InsertEndChild(g);
-    worldbody->InsertEndChild(b);
-  }
+  append_obstacles(&doc, worldbody, obstacles);
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
   return sim::load_model_string(printer.CStr(), "augmentation scene");

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "mjcf_text.h"
 #include "motron/clip_ops.h"
 #include "motron/error.h"
 #include "motron/sim/mjcf_humanoid.h"
@@ -14,21 +15,6 @@
 namespace motron::scenarios {
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
-std::string vec(const Vec3d& v) {
-  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
-}
-
-std::string yaw_quat(double yaw) {
-  return num(std::cos(yaw / 2)) + " 0 0 " + num(std::sin(yaw / 2));
-}
 
 tinyxml2::XMLElement* child_or_new(tinyxml2::XMLElement* parent, const char* tag) {
   if (tinyxml2::XMLElement* e = parent->FirstChildElement(tag)) return e;
@@ -45,8 +31,8 @@ void make_human_geoms_kinematic(tinyxml2::XMLElement* e) {
       c->SetAttribute("conaffinity", "0");
       c->SetAttribute("priority", "1");
       c->SetAttribute("solimp", "0.0001 0.0001 0.001 0.5 2");
-      c->SetAttribute("margin", num(kProximityMargin).c_str());
-      c->SetAttribute("gap", num(kProximityMargin).c_str());
+      c->SetAttribute("margin", mjcf_number(kProximityMargin).c_str());
+      c->SetAttribute("gap", mjcf_number(kProximityMargin).c_str());
     }
     make_human_geoms_kinematic(c);
   }
@@ -95,7 +81,7 @@ Scene::Scene(const Scenario& s, const Clip& clip) {
   tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
   if (!root) throw file_error(s.path, 0, "human.humanoid: not an MJCF document");
   tinyxml2::XMLElement* option = child_or_new(root, "option");
-  option->SetAttribute("timestep", num(s.timestep).c_str());
+  option->SetAttribute("timestep", mjcf_number(s.timestep).c_str());
   // Every human–robot geom pair within the proximity margin is a (mostly inactive) contact.
   tinyxml2::XMLElement* size = child_or_new(root, "size");
   size->SetAttribute("nconmax", "800");
@@ -126,8 +112,8 @@ Scene::Scene(const Scenario& s, const Clip& clip) {
         tinyxml2::XMLElement* body = copy->ToElement();
         robot_base = body->Attribute("name") ? body->Attribute("name") : "";
         if (s.robot.task == Task::kHandover) {
-          body->SetAttribute("pos", vec(s.robot.base_position).c_str());
-          body->SetAttribute("quat", yaw_quat(s.robot.base_yaw).c_str());
+          body->SetAttribute("pos", mjcf_vec(s.robot.base_position).c_str());
+          body->SetAttribute("quat", mjcf_yaw_quat(s.robot.base_yaw).c_str());
         }
       }
     }
@@ -136,26 +122,7 @@ Scene::Scene(const Scenario& s, const Clip& clip) {
     throw file_error(s.robot.model, 0, "robot.model has no named body in <worldbody>");
 
   // Obstacles: static bodies that block the robot and the line of sight, not the human.
-  for (const ObstacleSpec& o : s.obstacles) {
-    tinyxml2::XMLElement* b = doc.NewElement("body");
-    b->SetAttribute("name", ("obstacle/" + o.name).c_str());
-    b->SetAttribute("pos", vec(o.position).c_str());
-    b->SetAttribute("quat", yaw_quat(o.yaw).c_str());
-    tinyxml2::XMLElement* g = doc.NewElement("geom");
-    g->SetAttribute("name", ("obstacle/" + o.name).c_str());
-    g->SetAttribute("type", o.shape.c_str());
-    const Vec3d& z = o.size;
-    g->SetAttribute("size", (o.shape == "sphere"     ? num(z.x())
-                             : o.shape == "cylinder" ? num(z.x()) + " " + num(z.z())
-                                                     : vec(z))
-                                .c_str());
-    g->SetAttribute("contype", "1");
-    g->SetAttribute("conaffinity", "1");
-    g->SetAttribute("group", "1");
-    g->SetAttribute("rgba", "0.55 0.45 0.35 1");
-    b->InsertEndChild(g);
-    worldbody->InsertEndChild(b);
-  }
+  append_obstacles(&doc, worldbody, s.obstacles);
 
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);

@@ -12,113 +12,80 @@ function(motron_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
+# The folders mirror the source folders: forecasting/ (model/, eval/, metrics/, io/ as in
+# forecasting/src/), sim/, render/, scenarios/ (its own CMakeLists.txt), cli/.
+
+# forecasting/: SO(3) maths, skeleton, clips, atomic writes.
 motron_add_test(test_forecasting_core
   SOURCES forecasting/test_quat.cc forecasting/test_skeleton.cc
   LIBS motron_forecasting)
-
-# Motron network: layer reductions, parameter counts, float/double, forecast API, results
-# independent of buffer addresses; gradient checks.
-motron_add_test(test_network
-  SOURCES forecasting/test_network.cc forecasting/test_network_alignment.cc
-  LIBS motron_forecasting)
-motron_add_test(test_network_grad
-  SOURCES forecasting/test_network_grad.cc
-  LIBS motron_forecasting)
-
-motron_add_test(test_training_adamw
-  SOURCES training/test_adamw.cc
-  LIBS motron_forecasting)
-
-motron_add_test(test_training_checkpoint
-  SOURCES training/test_checkpoint.cc training/test_checkpoint_compat.cc
-  LIBS motron_forecasting)
-
-motron_add_test(test_training_config_yaml
-  SOURCES training/test_config_yaml.cc
-  LIBS motron_config)
-
-motron_add_test(test_training_batch
-  SOURCES training/test_training_batch.cc
-  LIBS motron_forecasting)
-
-# Stored visibility masks (augmented sets, docs/augmentation.md): the mask file, the loader, the
-# sampler (bit-identical batches without masks).
-motron_add_test(test_training_masks
-  SOURCES training/test_training_masks.cc
-  LIBS motron_sim)
-
-motron_add_test(test_training_run
-  SOURCES training/test_train_run.cc training/test_lr_schedule.cc
-  LIBS motron_cli_train)
-add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
-
-motron_add_test(test_training_data
-  SOURCES training/test_training_data.cc
-  LIBS motron_sim)
-
-motron_add_test(test_sim_humanoid
-  SOURCES sim/test_mjcf_humanoid.cc sim/test_replay.cc
-  LIBS motron_sim)
-
-motron_add_test(test_mixture_loss
-  SOURCES forecasting/test_mixture_loss.cc
-  LIBS motron_forecasting)
-
-motron_add_test(test_distribution
-  SOURCES forecasting/test_distribution.cc
-  LIBS motron_forecasting)
-
-motron_add_test(test_metrics
-  SOURCES metrics/test_pose_metrics.cc metrics/test_sample_metrics.cc metrics/test_windows.cc
-    metrics/test_evaluator.cc
-    metrics/test_motron_forecaster.cc
-  LIBS motron_forecasting)
-target_include_directories(test_metrics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-
-# Runs motron-sim export-model and model-info on checkpoints of both format versions.
-motron_add_test(test_cli_export_model SOURCES cli/test_cli_export_model.cc LIBS motron_forecasting)
-add_dependencies(test_cli_export_model motron-sim)
-
-# Runs build-*/motron-sim evaluate and forecast.
-motron_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cc LIBS motron_sim)
-add_dependencies(test_cli_evaluate motron-sim)
-
-# Off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one llvmpipe
-# thread, so the suite does not oversubscribe the 2 cores); motron_render carries LeakSanitizer
-# suppressions for Mesa and LLVM only (render/src/gl_context.cc). They pass under ASan+UBSan with
-# leak detection, so they are labelled `render`, not no_sanitize.
-foreach(render_test test_render_io test_render_scene)
-  add_executable(${render_test} render/${render_test}.cc)
-  target_include_directories(${render_test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${render_test} PRIVATE motron_render GTest::gtest_main)
-  target_compile_definitions(${render_test} PRIVATE
-    MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}"
-    MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${render_test} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
-endforeach()
-# Runs build-*/motron-sim render on a demo clip.
-add_executable(test_render_cli render/test_render_cli.cc)
-target_include_directories(test_render_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_render_cli PRIVATE motron_render GTest::gtest_main)
-target_compile_definitions(test_render_cli PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}" MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(test_render_cli motron-sim)
-gtest_discover_tests(test_render_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
 
 motron_add_test(test_clip_ops_io
   SOURCES forecasting/test_clip_ops.cc forecasting/test_clip_io.cc
   LIBS motron_forecasting)
 
-# The shared little-endian layer; links zlib only to prove the hand-written CRC-32 equals it.
-motron_add_test(test_binary_io
-  SOURCES forecasting/test_binary_io.cc
-  LIBS motron_forecasting ZLIB::ZLIB)
-
 # Atomic file writers, whole-file and streaming (the video writer's).
 motron_add_test(test_atomic_file
   SOURCES forecasting/test_atomic_file.cc
   LIBS motron_forecasting)
+
+# forecasting/io/: the shared little-endian layer; links zlib only to prove the hand-written
+# CRC-32 equals it.
+motron_add_test(test_binary_io
+  SOURCES forecasting/io/test_binary_io.cc
+  LIBS motron_forecasting ZLIB::ZLIB)
+
+# forecasting/model/: Motron network: layer reductions, parameter counts, float/double, forecast
+# API, results independent of buffer addresses; gradient checks.
+motron_add_test(test_network
+  SOURCES forecasting/model/test_network.cc forecasting/model/test_network_alignment.cc
+  LIBS motron_forecasting)
+motron_add_test(test_network_grad
+  SOURCES forecasting/model/test_network_grad.cc
+  LIBS motron_forecasting)
+
+motron_add_test(test_mixture_loss
+  SOURCES forecasting/model/test_mixture_loss.cc
+  LIBS motron_forecasting)
+
+motron_add_test(test_distribution
+  SOURCES forecasting/model/test_distribution.cc
+  LIBS motron_forecasting)
+
+motron_add_test(test_training_adamw
+  SOURCES forecasting/model/test_adamw.cc
+  LIBS motron_forecasting)
+
+motron_add_test(test_training_checkpoint
+  SOURCES forecasting/model/test_checkpoint.cc forecasting/model/test_checkpoint_compat.cc
+  LIBS motron_forecasting)
+
+motron_add_test(test_training_batch
+  SOURCES forecasting/model/test_training_batch.cc
+  LIBS motron_forecasting)
+
+# Decision 12.2 on training/validation batches (synthetic and a real H3.6M clip, loaded by sim/).
+motron_add_test(test_window_signs SOURCES forecasting/model/test_window_signs.cc LIBS motron_sim)
+
+# forecasting/metrics/ and forecasting/eval/: pose and sample metrics; test-window protocols, the
+# evaluator and its Motron adapter.
+motron_add_test(test_metrics
+  SOURCES forecasting/metrics/test_pose_metrics.cc forecasting/metrics/test_sample_metrics.cc
+  LIBS motron_forecasting)
+motron_add_test(test_eval
+  SOURCES forecasting/eval/test_windows.cc forecasting/eval/test_evaluator.cc
+    forecasting/eval/test_motron_forecaster.cc
+  LIBS motron_forecasting)
+
+# The control-loop forecaster; its own binary because it replaces operator new to count
+# allocations.
+motron_add_test(test_streaming_forecaster SOURCES forecasting/eval/test_streaming_forecaster.cc
+  LIBS motron_forecasting)
+
+# sim/: importers, humanoid generation, replay, training-data loading.
+motron_add_test(test_sim_humanoid
+  SOURCES sim/test_mjcf_humanoid.cc sim/test_replay.cc
+  LIBS motron_sim)
 
 motron_add_test(test_sim_import_bvh
   SOURCES sim/test_import_bvh.cc
@@ -145,6 +112,53 @@ target_compile_definitions(test_sim_import_all PRIVATE
 gtest_discover_tests(test_sim_import_all DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 900 LABELS no_sanitize)
 
+motron_add_test(test_training_data
+  SOURCES sim/test_training_data.cc
+  LIBS motron_sim)
+
+# Stored visibility masks (augmented sets, docs/augmentation.md): the mask file, the loader, the
+# sampler (bit-identical batches without masks).
+motron_add_test(test_training_masks
+  SOURCES sim/test_training_masks.cc
+  LIBS motron_sim)
+
+# render/: off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one
+# llvmpipe thread, so the suite does not oversubscribe the 2 cores); motron_render carries
+# LeakSanitizer suppressions for Mesa and LLVM only (render/src/gl_context.cc). They pass under
+# ASan+UBSan with leak detection, so they are labelled `render`, not no_sanitize.
+foreach(render_test test_render_io test_render_scene)
+  add_executable(${render_test} render/${render_test}.cc)
+  target_include_directories(${render_test} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${render_test} PRIVATE motron_render GTest::gtest_main)
+  target_compile_definitions(${render_test} PRIVATE
+    MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}"
+    MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${render_test} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
+endforeach()
+# Runs build-*/motron-sim render on a demo clip.
+add_executable(test_render_cli render/test_render_cli.cc)
+target_include_directories(test_render_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_render_cli PRIVATE motron_render GTest::gtest_main)
+target_compile_definitions(test_render_cli PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  MOTRON_SHARED_DATA="${MOTRON_SHARED_DATA}" MOTRON_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_render_cli motron-sim)
+gtest_discover_tests(test_render_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
+
+# cli/: the training library (train_run) and the motron-sim program itself.
+motron_add_test(test_training_run
+  SOURCES cli/test_train_run.cc cli/test_lr_schedule.cc
+  LIBS motron_cli_train)
+add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
+
+# Runs motron-sim export-model and model-info on checkpoints of both format versions.
+motron_add_test(test_cli_export_model SOURCES cli/test_cli_export_model.cc LIBS motron_forecasting)
+add_dependencies(test_cli_export_model motron-sim)
+
+# Runs build-*/motron-sim evaluate and forecast.
+motron_add_test(test_cli_evaluate SOURCES cli/test_cli_evaluate.cc LIBS motron_sim)
+add_dependencies(test_cli_evaluate motron-sim)
+
 # Runs build-*/motron-sim itself (and decodes a frame of the demo video with ffmpeg).
 motron_add_test(test_cli_replay SOURCES cli/test_cli_replay.cc LIBS motron_render)
 target_include_directories(test_cli_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -153,13 +167,5 @@ add_dependencies(test_cli_replay motron-sim)
 motron_add_test(test_cli_import SOURCES cli/test_cli_import.cc LIBS motron_forecasting)
 add_dependencies(test_cli_import motron-sim)
 
+# scenarios/: configuration files, occlusion, robots, scenario runs, studies, augmentation.
 add_subdirectory(scenarios)
-
-# Decision 12.2 on training/validation batches (synthetic and a real H3.6M clip).
-motron_add_test(test_window_signs SOURCES forecasting/test_window_signs.cc LIBS motron_sim)
-target_include_directories(test_window_signs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-
-# The control-loop forecaster; its own binary because it replaces operator new to count
-# allocations.
-motron_add_test(test_streaming_forecaster SOURCES metrics/test_streaming_forecaster.cc
-  LIBS motron_forecasting)

@@ -26,3 +26,7 @@ add_dependencies(test_study_cli motron-sim)
 # byte-identical output per seed, the atomic folder, a short training run from the set.
 motron_add_test(test_augment SOURCES test_augment.cc LIBS motron_scenarios motron_cli_train)
 target_include_directories(test_augment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Training configuration files (motron_config, scenarios/src/config_yaml.cc): the shipped configs
+# and every kind of error, with file and line.
+motron_add_test(test_training_config_yaml SOURCES test_config_yaml.cc LIBS motron_config)

@@ -3,7 +3,7 @@
 // the field and the byte offset, the skeleton record both formats store, and their checksum.
 //
 // The checksum is CRC-32 (IEEE 802.3, as zlib's crc32), written by hand because the forecasting
-// layer stays Eigen + std only (embeddable on a robot); tests/forecasting/test_binary_io.cc
+// layer stays Eigen + std only (embeddable on a robot); tests/forecasting/io/test_binary_io.cc
 // checks it against zlib. Layouts: docs/checkpoint_format.md, docs/clip_format.md.
 #pragma once
 

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../../test_util.h"
 #include "motron/model/training_batch.h"
 #include "motron/model/window_signs.h"
 #include "motron/quat.h"
 #include "motron/sim/training_data.h"
-#include "test_util.h"
 
 namespace motron {
 namespace {

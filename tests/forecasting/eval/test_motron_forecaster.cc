@@ -6,11 +6,11 @@
 #include <cmath>
 #include <numeric>
 
+#include "../../test_util.h"
 #include "motron/error.h"
 #include "motron/eval/evaluator.h"
 #include "motron/eval/motron_forecaster.h"
 #include "motron/model/model_setup.h"
-#include "test_util.h"
 
 namespace motron {
 namespace {

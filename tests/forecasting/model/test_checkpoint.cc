@@ -8,7 +8,7 @@
 #include <fstream>
 #include <limits>
 
-#include "../test_util.h"
+#include "../../test_util.h"
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
 

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <map>
 
+#include "../../test_util.h"
 #include "motron/error.h"
 #include "motron/eval/numpy_random.h"
 #include "motron/eval/windows.h"
-#include "test_util.h"
 
 namespace motron {
 namespace {

@@ -66,7 +66,8 @@ args_for() {
     config_yaml) echo "$B/seeds/config_yaml -dict=fuzz/dict/config_yaml.dict -max_len=4096" ;;
     scenario_yaml)
       echo "$B/seeds/scenario_yaml -dict=fuzz/dict/scenario_yaml.dict -max_len=4096" ;;
-    study_yaml) echo "$B/seeds/study_yaml -dict=fuzz/dict/scenario_yaml.dict -max_len=4096" ;;
+    study_yaml)
+      echo "$B/seeds/study_yaml fuzz/corpus/study_yaml -dict=fuzz/dict/scenario_yaml.dict -max_len=4096" ;;
     *) echo "fuzz: unknown harness '$1' (known: ${ALL[*]})" >&2; return 1 ;;
   esac
 }

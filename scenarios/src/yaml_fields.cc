@@ -97,8 +97,10 @@ std::set<std::string> apply_overrides(YAML::Node root, const std::vector<std::st
       if (idx >= parent.size())
         throw Error("--set " + o + ": " + last + " is past the end of the list");
       parent[idx] = value;
-    } else {
+    } else if (parent.IsMap() || !parent.IsDefined() || parent.IsNull()) {
       parent[last] = value;
+    } else {  // yaml-cpp would throw BadSubscript (found by fuzz/fuzz_study_yaml)
+      throw Error("--set " + o + ": " + last + " is not inside a mapping");
     }
     keys.insert(key);
   }

@@ -61,6 +61,11 @@ TEST(ScenarioFile, OverridesApplyAndAreNamedWhenWrong) {
   const std::string e = error_of(kGood, {"safety.samples=-3"});
   EXPECT_NE(e.find("--set safety.samples"), std::string::npos) << e;
   EXPECT_NE(error_of(kGood, {"nonsense"}).find("FIELD=VALUE"), std::string::npos);
+  // A field below a scalar threw YAML::BadSubscript (found by fuzz/fuzz_study_yaml).
+  EXPECT_NE(error_of(kGood, {"duration_ms.rule=iso"})
+                .find("--set duration_ms.rule=iso: rule is not inside a mapping"),
+            std::string::npos)
+      << error_of(kGood, {"duration_ms.rule=iso"});
   EXPECT_NE(error_of(kGood, {"safety.bogus=1"}).find("safety.bogus is not a known field"),
             std::string::npos);
 }

@@ -28,10 +28,10 @@ double forward_flops(const NetShape& s, int H, int T) {
   const double n = s.nodes(), n2 = n * n, D = NetShape::kState, E = s.E, Bt = s.Bt, Hd = s.Hd,
                O = s.O, Z = s.Z;
   double f = 0;
-  f += 2 * E * D * n + 2 * E * n2;                              // enc0
-  f += H * (2 * 3 * E * D * n + 2 * 3 * E * n2);                // GRU input path
-  f += H * (2 * 3 * E * E * n + 2 * 3 * E * n2);                // GRU hidden path
-  f += 2 * Bt * E * n + 2 * Bt * n2 + 2 * Z * Bt * n;           // bottleneck, latent
+  f += 2 * E * D * n + 2 * E * n2;                                           // enc0
+  f += H * (2 * 3 * E * D * n + 2 * 3 * E * n2);                             // GRU input path
+  f += H * (2 * 3 * E * E * n + 2 * 3 * E * n2);                             // GRU hidden path
+  f += 2 * Bt * E * n + 2 * Bt * n2 + 2 * Z * Bt * n;                        // bottleneck, latent
   f += 2 * 3 * Hd * Bt * n + 2 * Hd * (D + Bt) * n + 2 * Hd * n2 * (1 + Z);  // context, dec0
   const double step = 2 * 3 * Hd * D * n + 2 * 3 * Hd * Hd * n + 2 * 2 * 3 * Hd * n2 +
                       2 * 2 * O * Hd * n + 2 * 2 * O * n2 + 2 * 9 * O * n;
@@ -70,15 +70,15 @@ void set_flop_counters(benchmark::State& state, double flops_per_query, double q
   state.counters["GFLOP/query"] = flops_per_query * 1e-9;
   state.counters["GFLOP/s"] =
       benchmark::Counter(flops_per_query * queries * 1e-9, benchmark::Counter::kIsRate);
-  state.counters["peak_frac"] = benchmark::Counter(
-      flops_per_query * queries * 1e-9 / kPeakGflops, benchmark::Counter::kIsRate);
+  state.counters["peak_frac"] = benchmark::Counter(flops_per_query * queries * 1e-9 / kPeakGflops,
+                                                   benchmark::Counter::kIsRate);
 }
 
 void forecast_bench(benchmark::State& state, bool position) {
   const NetShape s = bench_shape(position);
   Model<float> model(s);
   init_model(model, 1);
-  const Forecaster<float> fc(model, kH, kT);
+  const NetworkInference<float> fc(model, kH, kT);
   Workspace<float> ws = fc.make_workspace();
   const auto q = inputs_q(1, kH, s.joints, 2);
   const auto p = inputs_p(1, kH);
@@ -91,8 +91,12 @@ void forecast_bench(benchmark::State& state, bool position) {
   set_flop_counters(state, forward_flops(s, kH, kT), double(state.iterations()));
 }
 
-void BM_Forecast(benchmark::State& state) { forecast_bench(state, false); }
-void BM_ForecastPosition(benchmark::State& state) { forecast_bench(state, true); }
+void BM_Forecast(benchmark::State& state) {
+  forecast_bench(state, false);
+}
+void BM_ForecastPosition(benchmark::State& state) {
+  forecast_bench(state, true);
+}
 
 void train_bench(benchmark::State& state, bool position) {
   const int B = static_cast<int>(state.range(0));
@@ -112,11 +116,15 @@ void train_bench(benchmark::State& state, bool position) {
   for (auto _ : state) {
     prepare_graphs(model, kT, gc);
     forward(model, gc, NetInput<float>{B, kH, kT, q.data(), position ? p.data() : nullptr}, ws);
-    MixtureGradients<float> mg{g_log.data(), g_dq.data(), g_mu.data(), g_w.data(),
-                               position ? g_m.data() : nullptr, position ? g_wp.data() : nullptr};
-    const float L = mixture_loss(mixture_view(model, ws),
-                                 MixtureTargets<float>{yq.data(), position ? yp.data() : nullptr},
-                                 lws, &mg);
+    MixtureGradients<float> mg{g_log.data(),
+                               g_dq.data(),
+                               g_mu.data(),
+                               g_w.data(),
+                               position ? g_m.data() : nullptr,
+                               position ? g_wp.data() : nullptr};
+    const float L =
+        mixture_loss(mixture_view(model, ws),
+                     MixtureTargets<float>{yq.data(), position ? yp.data() : nullptr}, lws, &mg);
     benchmark::DoNotOptimize(L);
     std::fill(grad.begin(), grad.end(), 0.f);
     backward(model, gc, ws,
@@ -130,8 +138,12 @@ void train_bench(benchmark::State& state, bool position) {
   set_flop_counters(state, 3 * forward_flops(s, kH, kT), double(state.iterations()) * B);
 }
 
-void BM_TrainStep(benchmark::State& state) { train_bench(state, false); }
-void BM_TrainStepPosition(benchmark::State& state) { train_bench(state, true); }
+void BM_TrainStep(benchmark::State& state) {
+  train_bench(state, false);
+}
+void BM_TrainStepPosition(benchmark::State& state) {
+  train_bench(state, true);
+}
 
 // 1000 sampled trajectories [1000][T][N][4] for one input window (H3.6M config).
 void BM_Sample1000(benchmark::State& state) {
@@ -139,7 +151,7 @@ void BM_Sample1000(benchmark::State& state) {
   const NetShape s = bench_shape(false);
   Model<float> model(s);
   init_model(model, 1);
-  const Forecaster<float> fc(model, kH, kT);
+  const NetworkInference<float> fc(model, kH, kT);
   Workspace<float> ws = fc.make_workspace();
   const auto q = inputs_q(1, kH, s.joints, 2);
   fc.forecast(q.data(), nullptr, ws);

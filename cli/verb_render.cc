@@ -33,7 +33,6 @@ render::OpacityMapping parse_opacity(const std::string& s) {
   throw Error("--opacity: unknown mapping '" + s + "' (expected relative, sqrt, absolute or spec)");
 }
 
-
 }  // namespace
 
 void run_render(const RenderArgs& a) {
@@ -72,7 +71,7 @@ void run_render(const RenderArgs& a) {
                                                         ckpt.skeleton, ckpt.model.history,
                                                         ckpt.model.horizon);
   } else if (a.baseline) {
-    forecaster = std::make_unique<render::BaselineMixtureForecaster>();
+    forecaster = std::make_unique<render::StandInMixtureForecaster>();
     request.model_fps = 25;
   }
 
@@ -180,7 +179,8 @@ void add_render_verb(CLI::App& app) {
                   "MJCF humanoid (default: humanoid_models/ if one matches the clip's skeleton, "
                   "else generated from it)");
   cmd->add_option("--opacity", a->opacity,
-                  "Mode opacity: relative (pi / max pi), sqrt (sqrt(pi / max pi)), absolute (pi) or spec (paper figures: "
+                  "Mode opacity: relative (pi / max pi), sqrt (sqrt(pi / max pi)), absolute (pi) "
+                  "or spec (paper figures: "
                   "min-max rescaled, floor 0.15); always capped below opaque");
   cmd->add_option("--samples", a->samples, "Sampled poses per horizon, drawn as dots");
   cmd->add_option("--seed", a->seed, "Seed for the sampled poses");

@@ -93,7 +93,7 @@ ForecastFrame forecast_frame(const PoseForecaster& forecaster, const Clip& clip,
   return out;
 }
 
-Forecast BaselineMixtureForecaster::predict(const PoseSequence& history, int steps) const {
+Forecast StandInMixtureForecaster::predict(const PoseSequence& history, int steps) const {
   const ConstantVelocityForecaster cv;
   const Forecast full = cv.predict(history, steps);
   // Half velocity: constant velocity from a history whose older pose is moved halfway to the

@@ -188,7 +188,7 @@ TEST(RenderForecastAdapter, ClipPoseInterpolates) {
 
 TEST(RenderForecastAdapter, BaselineModesAtEachHorizon) {
   const Clip c = line_clip();
-  const BaselineMixtureForecaster fc;
+  const StandInMixtureForecaster fc;
   ForecastRequest req;
   req.horizons_s = {0.5, 0.3};
   req.model_fps = 25;

@@ -162,7 +162,7 @@ Mat3d cov_from_head(const float* raw, double scale) {
 
 struct MotronPoseForecaster::Impl {
   Model<float> model;
-  std::unique_ptr<Forecaster<float>> net;
+  std::unique_ptr<NetworkInference<float>> net;
   std::unique_ptr<Workspace<float>> ws;
   std::vector<int> node_joint;
   SignRule sign_rule = SignRule::kPresentFrame;
@@ -183,7 +183,7 @@ MotronPoseForecaster::MotronPoseForecaster(const Model<float>& model, const Skel
                 " joint nodes but the skeleton '" + skeleton.name + "' has " +
                 std::to_string(impl_->node_joint.size()) + " dynamic joints");
   if (history < 2) throw Error("motron: the history must be at least 2 frames");
-  impl_->net = std::make_unique<Forecaster<float>>(impl_->model, history, horizon);
+  impl_->net = std::make_unique<NetworkInference<float>>(impl_->model, history, horizon);
   impl_->ws = std::make_unique<Workspace<float>>(impl_->net->make_workspace());
 }
 

@@ -890,18 +890,18 @@ MixtureView<S> mixture_view(const Model<S>& model, const Workspace<S>& ws) {
 // Inference front end
 
 template <typename S>
-Forecaster<S>::Forecaster(const Model<S>& model, int history, int horizon)
+NetworkInference<S>::NetworkInference(const Model<S>& model, int history, int horizon)
     : model_(model), H_(history), T_(horizon) {
   prepare_graphs(model, horizon, gc_, true);
 }
 
 template <typename S>
-Workspace<S> Forecaster<S>::make_workspace() const {
+Workspace<S> NetworkInference<S>::make_workspace() const {
   return Workspace<S>(model_.shape, 1, H_, T_, false);
 }
 
 template <typename S>
-ForecastResult<S> Forecaster<S>::forecast(const S* q, const S* p, Workspace<S>& ws) const {
+ForecastResult<S> NetworkInference<S>::forecast(const S* q, const S* p, Workspace<S>& ws) const {
   forward(model_, gc_, NetInput<S>{1, H_, T_, q, p}, ws);
   ForecastResult<S> r;
   r.T = T_, r.N = model_.shape.joints, r.Z = model_.shape.Z, r.position = model_.shape.position;
@@ -919,7 +919,7 @@ ForecastResult<S> Forecaster<S>::forecast(const S* q, const S* p, Workspace<S>& 
   template void backward<S>(const Model<S>&, const GraphCache<S>&, Workspace<S>&,     \
                             const OutputGrads<S>&, S*);                               \
   template MixtureView<S> mixture_view<S>(const Model<S>&, const Workspace<S>&);      \
-  template class Forecaster<S>;
+  template class NetworkInference<S>;
 
 MOTRON_INSTANTIATE_NETWORK(float)
 MOTRON_INSTANTIATE_NETWORK(double)

@@ -91,7 +91,7 @@ TEST(MotronForecaster, NllEqualsTheTrainingLossAndModesAreConsistent) {
   // sum_t NLL_t = the training loss of this one window (spec 4.4 without the 1e-3 scale).
   const std::vector<double> ll = f.distribution->log_likelihood_per_step(truth);
   ASSERT_EQ(ll.size(), size_t(cfg.horizon));
-  Forecaster<float> net(model, cfg.history, cfg.horizon);
+  NetworkInference<float> net(model, cfg.history, cfg.horizon);
   Workspace<float> ws = net.make_workspace();
   std::vector<float> q(size_t(cfg.history) * nodes.size() * 4),
       y(size_t(cfg.horizon) * nodes.size() * 4);

@@ -344,7 +344,7 @@ TEST(Network, ForecastMatchesBatchedForwardAndIsThreadSafe) {
   prepare_graphs(m, T, gc);
   Workspace<float> wb(s, B, H, T, true);
   forward(m, gc, NetInput<float>{B, H, T, q.data(), p.data()}, wb);
-  const Forecaster<float> fc(m, H, T);
+  const NetworkInference<float> fc(m, H, T);
   std::vector<std::vector<float>> mus(B), ms(B);
   std::vector<std::thread> threads;
   for (int b = 0; b < B; ++b)

@@ -101,7 +101,7 @@ Results run(const NetShape& s, int offset, size_t junk) {
   r.w = vec(ws.w, 6 * nq);
   if (s.position) r.m = vec(ws.m, 3 * bz * T), r.wp = vec(ws.wp, 6 * bz * T);
   r.grad = grad.values(model.layout.total);
-  const Forecaster<float> fc(model, H, T);
+  const NetworkInference<float> fc(model, H, T);
   Workspace<float> iws = fc.make_workspace();
   OffsetArray q1(std::vector<float>(q.begin(), q.begin() + size_t(H) * N * 4), offset);
   OffsetArray p1(std::vector<float>(p.begin(), p.begin() + size_t(H) * 3), offset);

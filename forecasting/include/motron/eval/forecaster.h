@@ -60,6 +60,8 @@ struct Forecast {
   std::shared_ptr<const ForecastDistribution> distribution;  // null for deterministic methods
 };
 
+// The evaluator's interface: implemented by the baselines (baselines.h), Motron's adapter
+// (MotronPoseForecaster, motron_forecaster.h), the scenarios' oracle and the renderer's stand-in.
 class PoseForecaster {
  public:
   virtual ~PoseForecaster() = default;

@@ -24,7 +24,7 @@
 // in the workspace before adding it to `grad`, so the results do not depend on where the
 // caller's input, target or gradient arrays are placed (bit-reproducible training).
 //
-// Inference: Forecaster<float> fc(model, H, T); auto ws = fc.make_workspace();
+// Inference: NetworkInference<float> fc(model, H, T); auto ws = fc.make_workspace();
 //            ForecastResult<float> r = fc.forecast(q, p, ws);   // thread-safe, allocation-free
 //
 // Node order: inputs and outputs use the caller's node order (NetShape::node_type); internally
@@ -146,12 +146,14 @@ struct ForecastResult {
   const S* wp = nullptr;      // [T][Z][6]
 };
 
-// Inference front end over a shared const Model: the graph cache is built once here; forecast()
-// is const and allocation-free, so any number of threads may call it with their own workspace.
+// The network's inference object over a shared const Model: node tensors in, the output
+// mixture's parameters out (the pose-level interface is PoseForecaster, eval/forecaster.h, which
+// MotronPoseForecaster implements over this). The graph cache is built once here; forecast() is
+// const and allocation-free, so any number of threads may call it with their own workspace.
 template <typename S>
-class Forecaster {
+class NetworkInference {
  public:
-  Forecaster(const Model<S>& model, int history, int horizon);
+  NetworkInference(const Model<S>& model, int history, int horizon);
   Workspace<S> make_workspace() const;
   // q: [H][N][4], p: [H][3] (position models) or null. Pointers stay valid until the next call
   // with the same workspace.

@@ -39,7 +39,7 @@ ForecastFrame forecast_frame(const PoseForecaster& forecaster, const Clip& clip,
 // "modes", constant velocity (weight 0.6) and half that velocity (weight 0.4), both from the
 // constant-velocity baseline.
 // It is not a probabilistic forecast; the weights only exercise the opacity mapping.
-class BaselineMixtureForecaster : public PoseForecaster {
+class StandInMixtureForecaster : public PoseForecaster {
  public:
   std::string name() const override {
     return "baseline: constant velocity 0.6 / half velocity 0.4";

@@ -1,6 +1,6 @@
 # libFuzzer harnesses for the project's file parsers (docs/FUZZING.md). Built only with
 # -DMOTRON_FUZZ=ON and clang, in their own tree: scripts/fuzz.sh configures build-fuzz and builds
-# the target motron_fuzzers (the harnesses, the seed generator and the libraries they need).
+# only the chosen fuzz_NAME targets and fuzz_make_seeds (motron_fuzzers builds them all).
 # The libraries are compiled with -fsanitize=fuzzer-no-link,address,undefined (top-level
 # CMakeLists.txt); only the harnesses link libFuzzer's main.
 add_library(motron_fuzz_util STATIC fuzz_util.cc)

@@ -122,7 +122,12 @@ Clip augment_transform(const Clip& clip, bool mirror, double scale, double yaw) 
 
 AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& out_dir,
                                   std::ostream* log) {
-  const fs::path out(out_dir);
+  // "DIR/" names DIR: without the trailing separator its filename() is the folder's own name,
+  // which the temporary and the swap below are built from.
+  fs::path out = fs::path(out_dir).lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();
+  if (out.empty() || out.filename() == "." || out.filename() == "..")
+    throw file_error(out_dir, 0, "is not a folder name the augmented set can be written to");
   std::error_code ec;
   if (fs::exists(out, ec) &&
       !(fs::is_directory(out, ec) && (fs::is_empty(out, ec) || is_augmented_set(out))))
@@ -140,13 +145,15 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
   fs::create_directories(parent, ec);
   const fs::path tmp = parent / (out.filename().string() + ".partial-" + std::to_string(getpid()));
   fs::remove_all(tmp, ec);
-  fs::create_directories(tmp / "clips");
-  if (!spec.occlusion.empty()) fs::create_directories(tmp / "masks");
 
   AugmentResult r;
   double fraction_sum = 0;
   int masked = 0;
   try {
+    if (!fs::create_directories(tmp / "clips", ec) && ec)
+      throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
+    if (!spec.occlusion.empty() && !fs::create_directories(tmp / "masks", ec) && ec)
+      throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
     TrainRng rng(spec.seed);
     for (size_t s = 0; s < clips.size(); ++s) {
       for (int c = 0; c < spec.copies; ++c) {
@@ -197,10 +204,25 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
     fs::remove_all(tmp, ec);
     throw;
   }
-  // Swap into place: an old set is moved aside first and removed after the rename.
+  // Swap into place: an old set is moved aside first and removed after the rename; if the
+  // second rename fails, the old set is put back, so DIR is either the old or the new set.
   const fs::path old = parent / (out.filename().string() + ".old-" + std::to_string(getpid()));
-  if (fs::exists(out, ec)) fs::rename(out, old);
-  fs::rename(tmp, out);
+  const bool had_old = fs::exists(out, ec);
+  if (had_old) {
+    fs::rename(out, old, ec);
+    if (ec) {
+      const std::string why = ec.message();
+      fs::remove_all(tmp, ec);
+      throw file_error(out.string(), 0, "cannot move the previous set aside: " + why);
+    }
+  }
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    if (had_old) fs::rename(old, out, ec);
+    fs::remove_all(tmp, ec);
+    throw file_error(out.string(), 0, "cannot move the new set into place: " + why);
+  }
   fs::remove_all(old, ec);
   return r;
 }

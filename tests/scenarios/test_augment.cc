@@ -257,6 +257,24 @@ TEST(AugmentSet, SameSeedGivesByteIdenticalOutput) {
   EXPECT_NE(tree_bytes(dir + "/a"), tree_bytes(dir + "/c"));
 }
 
+TEST(AugmentSet, TrailingSeparatorNamesTheSameFolder) {
+  // "DIR/" (as shell completion writes it) is DIR, written and replaced like it; no temporary
+  // folder is left inside or beside it.
+  const std::string dir = test::scratch_dir("augment_slash");
+  const AugmentSpec spec = load_augment_spec(spec_file(dir));
+  write_augmented_set(spec, dir + "/a");
+  write_augmented_set(spec, dir + "/b/");
+  EXPECT_EQ(tree_bytes(dir + "/a"), tree_bytes(dir + "/b"));
+  write_augmented_set(spec, dir + "/b/");  // replaces the set it wrote
+  EXPECT_EQ(tree_bytes(dir + "/a"), tree_bytes(dir + "/b"));
+  for (const std::string& d : {dir, dir + "/b"})
+    for (const auto& e : fs::directory_iterator(d)) {
+      const std::string n = e.path().filename().string();
+      EXPECT_EQ(n.find(".partial"), std::string::npos) << n;
+      EXPECT_EQ(n.find(".old"), std::string::npos) << n;
+    }
+}
+
 TEST(AugmentSet, FailuresLeaveTheFolderAsItWas) {
   const std::string dir = test::scratch_dir("augment_atomic");
   const AugmentSpec spec = load_augment_spec(spec_file(dir));

@@ -75,6 +75,16 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   const SequenceSet train = sim::load_training_sequences(
       cfg.train.train_data, skeleton, cfg.model.fps, cfg.train.mirror, cfg.train.threads, &tr,
       /*exclude=*/cfg.train.val_data, cfg.train.skip_other_skeletons);
+  // Skipping is for a few odd clips: if most are skipped, the model's rig is the odd one (with
+  // `from-data`, the first clip of train_data decides it), and training it would quietly drop
+  // the data the user meant.
+  if (tr.skipped * 2 > tr.files)
+    throw file_error(o.config_path, 0,
+                     "train.skip_other_skeletons left out " + std::to_string(tr.skipped) + " of " +
+                         std::to_string(tr.files) + " training clips: the model's rig ('" +
+                         skeleton.name + "', " + std::to_string(skeleton.num_joints()) +
+                         " joints) is the minority; name the intended rig with model.skeleton: "
+                         "<clip file>");
   SequenceSet val;
   if (!cfg.train.val_data.empty())
     val = sim::load_training_sequences(cfg.train.val_data, skeleton, cfg.model.fps, false,

@@ -12,11 +12,11 @@
 #include <sstream>
 
 #include "../test_util.h"
-#include "motron/scenarios/config_yaml.h"
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
 #include "motron/model/model_setup.h"
 #include "motron/model/params.h"
+#include "motron/scenarios/config_yaml.h"
 #include "train_run.h"
 
 namespace motron::cli {
@@ -127,6 +127,40 @@ TEST(TrainRun, ResumeWithAnotherModelIsRefused) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("wrong skeleton"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrainRun, SkippingMostClipsIsAnError) {
+  // `from-data` takes the rig of the first clip (the set-2 walk, 21 joints); the two set-1 clips
+  // have the 26-joint rig. Skipping them would train on one clip of the three: refused.
+  const std::string dir = test::scratch_dir("train_skip_most");
+  const std::string cfg = dir + "/cfg.yaml";
+  std::string text = test::read_file(kTiny);
+  const std::string walk = test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz");
+  const size_t at = text.find("  train_data:\n");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 14, "    - " + walk + "\n");
+  text += "  skip_other_skeletons: true\n";
+  // No validation clip: it would be held out of train_data and change the count.
+  const size_t val = text.find("  val_data:");
+  ASSERT_NE(val, std::string::npos);
+  text.erase(val, text.find('\n', val) + 1 - val);
+  for (const char* rel : {"../assets/mocap/dataset-1_bow_normal_001.bvh.gz",
+                          "../assets/mocap/dataset-1_bye_normal_001.bvh.gz"}) {
+    const std::string abs = test::source_path(std::string(rel).substr(3));
+    for (size_t p; (p = text.find(rel)) != std::string::npos;) text.replace(p, strlen(rel), abs);
+  }
+  std::ofstream(cfg) << text;
+  TrainRunOptions o;
+  o.config_path = cfg;
+  o.out_dir = dir;
+  o.iterations = 1;
+  try {
+    run_training(o);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("left out 2 of 3 training clips"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,6 +1,6 @@
 // Checkpoint format versions: the top-level iteration (version 2) and loading version-1 files,
-// a committed pair written by the version-1 code (tests/data/legacy/, see its README.md) and the
-// shipped models/*.ckpt.
+// a committed pair written by the version-1 code (tests/data/legacy/, made by generate_v1.cc
+// there) and the shipped models/*.ckpt.
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -62,7 +62,8 @@ TEST(ModelInfo, ShowsFormatVersionAndIteration) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("(format version 1)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("iteration: 123, full training state"), std::string::npos) << r.out;
-  r = test::run_cli("model-info " + test::source_path("models/motron_h36m.ckpt"));
+  // A version-1 export does not record its iteration.
+  r = test::run_cli("model-info " + legacy("checkpoint_v1_inference.ckpt"));
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("iteration: unknown"), std::string::npos) << r.out;
 }

@@ -48,6 +48,28 @@ int lines(const std::string& text) {
   return n;
 }
 
+// `motron-sim study STUDY --out OUT --jobs 2 --no-report` in a child process with stdout and
+// stderr in `log`, so a test can signal it mid-study; returns its pid (<= 0 if fork failed).
+pid_t start_study(const std::string& study, const std::string& out, const std::string& log) {
+  const std::string cli = cli_path();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stdout);
+    if (f) dup2(fileno(stdout), 2);
+    execl(cli.c_str(), cli.c_str(), "study", study.c_str(), "--out", out.c_str(), "--jobs", "2",
+          "--no-report", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits until `n` runs of OUT have finished, at most 2 minutes.
+void wait_for_runs(const std::string& out, int n) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (finished_runs(out) < n && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
 TEST(StudyCli, TwoShardsMergedEqualOneRun) {
   MOTRON_REQUIRE_CLI();
   const std::string d = scratch_dir("study_shards");
@@ -94,19 +116,9 @@ TEST(StudyCli, SigkillMidStudyThenRerunGivesSameResults) {
   ASSERT_EQ(ref.status, 0) << ref.out;
 
   const std::string out = d + "/killed", log = d + "/killed.log";
-  const std::string cli = cli_path();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), "w", stdout);
-    if (f) dup2(fileno(stdout), 2);
-    execl(cli.c_str(), cli.c_str(), "study", study.c_str(), "--out", out.c_str(), "--jobs", "2",
-          "--no-report", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_study(study, out, log);
   ASSERT_GT(pid, 0);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (finished_runs(out) < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for_runs(out, 3);
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -129,19 +141,9 @@ TEST(StudyCli, CtrlCStopsWithoutFailingRunsAndRerunFinishes) {
   MOTRON_REQUIRE_CLI();
   const std::string d = scratch_dir("study_sigint");
   const std::string study = small_study(d), out = d + "/out", log = d + "/out.log";
-  const std::string cli = cli_path();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), "w", stdout);
-    if (f) dup2(fileno(stdout), 2);
-    execl(cli.c_str(), cli.c_str(), "study", study.c_str(), "--out", out.c_str(), "--jobs", "2",
-          "--no-report", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = start_study(study, out, log);
   ASSERT_GT(pid, 0);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (finished_runs(out) < 1 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  wait_for_runs(out, 1);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);

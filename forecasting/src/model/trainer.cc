@@ -215,15 +215,13 @@ Checkpoint Trainer::make_checkpoint(bool with_training_state) const {
 }
 
 void Trainer::init_from(const Checkpoint& c, const std::string& path, int64_t iteration) {
-  Checkpoint weights_only = c;
-  weights_only.has_training_state = false;
-  restore(weights_only, path);
+  restore_weights(c, path);
   iteration_ = std::max<int64_t>(0, iteration);
   best_val_ = std::numeric_limits<double>::quiet_NaN();
   best_iteration_ = -1;
 }
 
-void Trainer::restore(const Checkpoint& c, const std::string& path) {
+void Trainer::restore_weights(const Checkpoint& c, const std::string& path) {
   require_skeleton(c, skeleton_, path);
   // Every model field must agree: the parameters only make sense for the same network.
   ModelConfig a = c.model, b = mcfg_;
@@ -237,6 +235,10 @@ void Trainer::restore(const Checkpoint& c, const std::string& path) {
                            config_field_text(fb[i]));
   }
   params_from_blocks(c.params, &model_, path);
+}
+
+void Trainer::restore(const Checkpoint& c, const std::string& path) {
+  restore_weights(c, path);
   if (!c.has_training_state) return;  // fine-tuning from weights only
   const TrainingState& t = c.training;
   if (t.num_windows != sampler_->num_windows())

@@ -79,6 +79,8 @@ class Trainer {
 
  private:
   struct ThreadWork;
+  // The parameters of `ckpt`, after checking its skeleton and model fields (restore, init_from).
+  void restore_weights(const Checkpoint& ckpt, const std::string& path);
   double run_batch(const TrainingBatch& batch, bool with_grad);
 
   ModelConfig mcfg_;

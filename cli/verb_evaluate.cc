@@ -6,6 +6,8 @@
 // model with the position branch (and without a checkpoint) it also scores the root position
 // error root_error_m of W-Mean, ML-mode, best-of-N and the baselines (zero velocity = the root
 // holds still, constant velocity = the root moves on at its last velocity).
+// With --occlusion P the history of every window is occluded by the node-dropout process of
+// training (validation "with occlusion", history_occlusion.h).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +45,7 @@ struct EvaluateArgs {
   double fps = 25.0;
   int history = 50;
   double horizon_ms = 0.0;
+  double occlusion = 0.0;
 };
 
 // The reported horizons of spec 8 (80 ... 1000 ms), as steps at the model's rate.
@@ -153,6 +156,16 @@ void run_evaluate(const EvaluateArgs& a) {
   opt.steps = horizon;
   opt.samples = a.samples;
   opt.seed = a.seed;
+  if (!(a.occlusion >= 0 && a.occlusion <= 1)) throw Error("--occlusion must be in [0, 1]");
+  opt.occlusion_rate = a.occlusion;
+  opt.occlusion_history = history;  // the model's H (or --history): the stretch training draws
+  // Its own stream, so that turning occlusion on does not change the sampled futures' seeds.
+  opt.occlusion_seed = window_seed(a.seed, 0x6F63636C75646564ull);
+  if (a.occlusion > 0)
+    std::fprintf(stderr,
+                 "evaluate: history occlusion: each dynamic joint with probability %g over the "
+                 "last k ~ U{1..%d} frames (node dropout, spec 12.4)\n",
+                 a.occlusion, history);
   // The root position error is the position branch's metric: scored when the model has one
   // (the baselines alongside, on the same windows), and for the baselines alone without a
   // checkpoint. A model without the branch holds the root, which is the hold-still baseline.
@@ -184,6 +197,7 @@ void run_evaluate(const EvaluateArgs& a) {
       {"horizon_steps", std::to_string(horizon)},
       {"samples", std::to_string(a.samples)},
       {"seed", std::to_string(a.seed)},
+      {"occlusion_rate", fmt_number(a.occlusion)},
       {"windows", std::to_string(total)},
       {"average", data.average_over_actions ? "mean of per-action means" : "mean over windows"}};
   write_file_atomically(a.out + "/metrics.csv", metric_rows_to_csv(rows));
@@ -214,6 +228,11 @@ void add_evaluate_verb(CLI::App& app) {
                   "Hemisphere of the input quaternions: present-frame (decision 12.2) or "
                   "first-frame (the first rule, to measure the revision)")
       ->check(CLI::IsMember({"present-frame", "first-frame"}));
+  cmd->add_option("--occlusion", a->occlusion,
+                  "Occlude the history as node dropout does in training: per window the last k "
+                  "~ U{1..H} frames, each dynamic joint with this probability (Motron sees the "
+                  "identity, the baselines the last value seen; --seed seeds the draws)")
+      ->capture_default_str();
   cmd->add_flag("--baselines-only", a->baselines_only,
                 "Score only the zero- and constant-velocity baselines (no checkpoint needed)");
   cmd->add_option("--fps", a->fps, "Model frame rate without a checkpoint (Hz)")

@@ -74,7 +74,7 @@ motron_add_test(test_metrics
   LIBS motron_forecasting)
 motron_add_test(test_eval
   SOURCES forecasting/eval/test_windows.cc forecasting/eval/test_evaluator.cc
-    forecasting/eval/test_motron_forecaster.cc
+    forecasting/eval/test_motron_forecaster.cc forecasting/eval/test_history_occlusion.cc
   LIBS motron_forecasting)
 
 # The control-loop forecaster; its own binary because it replaces operator new to count

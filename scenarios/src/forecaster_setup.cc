@@ -63,7 +63,6 @@ ScenarioForecaster make_scenario_forecaster(const Scenario& s, const Clip& clip,
                              spec.checkpoint + ")");
       out.forecaster = std::make_unique<MotronPoseForecaster>(
           model_from_checkpoint(ck, spec.checkpoint), ck.skeleton, out.history, ck.model.horizon);
-      out.occluded = OccludedInput::kIdentity;
       out.label = "Motron (" + ck.skeleton.name + ")";
       break;
     }
@@ -86,6 +85,7 @@ ScenarioForecaster make_scenario_forecaster(const Scenario& s, const Clip& clip,
       out.label = "no forecast";
       break;
   }
+  if (out.forecaster) out.occluded = out.forecaster->occluded_input();
   out.steps = std::max(1, int(std::lround(spec.horizon_s * out.fps)));
   const double needed = (out.history - 1) / out.fps;
   const double available = clip.duration() - s.human.time_offset_s;

@@ -88,6 +88,39 @@ TEST(CliEvaluate, BaselinesOnAWindowsCsv) {
             std::string::npos);
 }
 
+// --occlusion on the baselines: with P = 1 every dynamic joint is occluded over the last k >= 1
+// frames, so zero velocity holds RightUpLeg from k frames before the present and lags 0.1 rad
+// per frame more than without occlusion; the draws follow --seed.
+TEST(CliEvaluate, OcclusionDelaysTheBaselinesLastSeenPose) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = scratch_dir("cli_evaluate_occlusion");
+  write_spin_clip(dir);
+  const std::string base = "evaluate --baselines-only --data " + dir +
+                           " --protocol stride:7 --history 10 --horizon-ms 200 ";
+  const CliRun clean = run_cli(base + "--out " + dir + "/clean");
+  const CliRun occ = run_cli(base + "--occlusion 1 --seed 3 --out " + dir + "/occ");
+  const CliRun again = run_cli(base + "--occlusion 1 --seed 3 --out " + dir + "/again");
+  const CliRun other = run_cli(base + "--occlusion 1 --seed 4 --out " + dir + "/other");
+  ASSERT_EQ(clean.status, 0) << clean.out;
+  ASSERT_EQ(occ.status, 0) << occ.out;
+  const std::string c = read_file(dir + "/clean/metrics.csv");
+  const std::string o = read_file(dir + "/occ/metrics.csv");
+  const std::string key = "zero_velocity,average,80,mae_l2,";
+  EXPECT_NEAR(csv_value(c, key), 0.2, 1e-6);
+  // k in 1..10 (or the identity when the stretch reaches the clip's first frame): at least one
+  // more frame of lag in every window, at most the whole history.
+  EXPECT_GE(csv_value(o, key), 0.3 - 1e-6);
+  EXPECT_LE(csv_value(o, key), 0.1 * (2 + 10) + 1e-6);
+  EXPECT_EQ(read_file(dir + "/again/metrics.csv"), o);
+  EXPECT_NE(read_file(dir + "/other/metrics.csv"), o);
+  EXPECT_NE(read_file(dir + "/occ/metrics.json").find("\"occlusion_rate\": \"1\""),
+            std::string::npos);
+  const CliRun bad = run_cli(base + "--occlusion 1.5 --out " + dir + "/bad");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("--occlusion must be in [0, 1]"), std::string::npos) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad/metrics.csv"));
+}
+
 TEST(CliEvaluate, MalformedCsvNamesFileAndLine) {
   MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_bad_csv");

@@ -46,6 +46,17 @@ std::vector<double> root_position_errors(const PoseSequence& prediction,
   return e;
 }
 
+PoseSequence window_history(const Clip& clip, const EvalWindow& win, const PoseForecaster& f,
+                            const HistoryOcclusion& occ) {
+  const int H = f.history_frames();
+  PoseSequence h = slice_clip(clip, win.present - H + 1, H);
+  if (occ.empty()) return h;
+  const int last_seen = win.present - occ.frames;
+  const Quatd* seen = last_seen >= 0 ? &clip.rotation(last_seen, 0) : nullptr;
+  apply_history_occlusion(occ, f.occluded_input(), seen, &h);
+  return h;
+}
+
 namespace {
 
 // Root-relative positions of the chosen joints, one row per step.
@@ -96,9 +107,15 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
   const int T = options.steps;
   if (T < 1) throw Error("evaluate: the horizon must be at least one step");
   if (options.samples == 1) throw Error("evaluate: --samples needs at least 2 samples");
+  if (!(options.occlusion_rate >= 0 && options.occlusion_rate <= 1))
+    throw Error("evaluate: the occlusion rate must be in [0, 1]");
   const int max_best_of = options.best_of.empty()
                               ? 0
                               : *std::max_element(options.best_of.begin(), options.best_of.end());
+  int occlusion_history = options.occlusion_history;
+  if (occlusion_history <= 0)
+    for (const PoseForecaster* f : forecasters)
+      occlusion_history = std::max({1, occlusion_history, f->history_frames()});
   for (size_t w = 0; w < windows.size(); ++w) {
     const EvalWindow& win = windows[w];
     if (win.clip < 0 || size_t(win.clip) >= clips.size())
@@ -106,9 +123,13 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
     const Clip& clip = *clips[win.clip];
     const Skeleton& skel = clip.skeleton;
     const PoseSequence truth = slice_clip(clip, win.present + 1, T);
+    const HistoryOcclusion occ =
+        options.occlusion_rate > 0
+            ? draw_history_occlusion(skel, occlusion_history, options.occlusion_rate,
+                                     window_seed(options.occlusion_seed, w))
+            : HistoryOcclusion();
     for (const PoseForecaster* f : forecasters) {
-      const int H = f->history_frames();
-      const Forecast fc = f->predict(slice_clip(clip, win.present - H + 1, H), T);
+      const Forecast fc = f->predict(window_history(clip, win, *f, occ), T);
       const bool root = options.root_position && f->predicts_root_position();
       const PointErrors pe = point_errors(skel, fc.point, truth);
       table->add(f->point_method(), win.action, "mae_l2", pe.mae_l2);

@@ -19,6 +19,7 @@
 
 #include "motron/clip.h"
 #include "motron/eval/forecaster.h"
+#include "motron/eval/history_occlusion.h"
 #include "motron/eval/windows.h"
 #include "motron/metrics/metric_table.h"
 
@@ -35,6 +36,15 @@ struct EvalOptions {
   // default: on data without a root trajectory (or for a model that holds the root) the
   // baselines' root error says nothing about the model.
   bool root_position = false;
+  // Occlusion of every window's history by the training's node-dropout process
+  // (history_occlusion.h): rate p per dynamic joint, one stretch of the last k ~ U{1..H} frames
+  // per window, H = occlusion_history (0: the longest history of the forecasters); window i
+  // draws from
+  // window_seed(occlusion_seed, i), so all forecasters see the same joints and frames occluded,
+  // each in its own convention (PoseForecaster::occluded_input). 0 = off.
+  double occlusion_rate = 0;
+  int occlusion_history = 0;
+  uint64_t occlusion_seed = 0;
 };
 
 // Called after each window with (windows done, total).
@@ -57,6 +67,12 @@ PointErrors point_errors(const Skeleton& skel, const PoseSequence& prediction,
 // Per-step root position error: the Euclidean distance between predicted and true root
 // positions (world frame, the clip's units: metres), one value per step of the truth.
 std::vector<double> root_position_errors(const PoseSequence& prediction, const PoseSequence& truth);
+
+// The history forecaster `f` sees in window `win` under `occ` (empty = none): the clip's last
+// f.history_frames() frames up to the present, occluded in f's convention; a joint held by a
+// baseline keeps its value of frame present - k, or the identity if that is before the clip.
+PoseSequence window_history(const Clip& clip, const EvalWindow& win, const PoseForecaster& f,
+                            const HistoryOcclusion& occ);
 
 // The seed for window i: a splitmix64 mix of (seed, i), so windows are independent and a run is
 // reproducible regardless of evaluation order.

@@ -32,6 +32,10 @@ struct PoseSequence {
 // Frames first .. first+count-1 of a clip. Throws motron::Error if they are not all inside.
 PoseSequence slice_clip(const Clip& clip, int first, int count);
 
+// How a forecaster takes a joint it did not see: Motron as the identity quaternion (what node
+// dropout trains it on), the baselines as the last value seen (identity until first seen).
+enum class OccludedInput { kIdentity, kHoldLastVisible };
+
 // The probabilistic part of a forecast (Motron's mixture, spec 4 and 5).
 class ForecastDistribution {
  public:
@@ -74,6 +78,9 @@ class PoseForecaster {
   // Motron with the position branch of spec 13) rather than the last observed one held or none;
   // the evaluator scores root_error_m only for these.
   virtual bool predicts_root_position() const { return false; }
+  // What an occluded joint of the history should be for this forecaster (the evaluator's
+  // occlusion, history_occlusion.h); the scenarios' control loop chooses it per forecaster too.
+  virtual OccludedInput occluded_input() const { return OccludedInput::kHoldLastVisible; }
   // Predicts `steps` poses after the history's last frame. history.frames() == history_frames().
   virtual Forecast predict(const PoseSequence& history, int steps) const = 0;
   // The same into `out`, reusing its storage: forecasters that override it (Motron, the

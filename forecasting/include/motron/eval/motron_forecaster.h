@@ -62,6 +62,8 @@ class MotronPoseForecaster : public PoseForecaster {
   int history_frames() const override { return history_; }
   // True for models with the position branch (spec 13); without it the root is held.
   bool predicts_root_position() const override;
+  // Occluded joints enter as the identity, as node dropout trains the network.
+  OccludedInput occluded_input() const override { return OccludedInput::kIdentity; }
   // Point = W-Mean, modes = component means with pi, distribution = NLL and sampling (spec 5.2,
   // one k per sample shared by rotations and position, decision 13.9.6). Not thread-safe.
   Forecast predict(const PoseSequence& history, int steps) const override;

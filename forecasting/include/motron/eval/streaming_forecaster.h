@@ -25,8 +25,6 @@
 
 namespace motron {
 
-enum class OccludedInput { kIdentity, kHoldLastVisible };
-
 struct StreamingForecast {
   Forecast forecast;          // steps at the model's rate after `present_time_s`
   double present_time_s = 0;  // time of the history's last model frame

@@ -1,0 +1,42 @@
+// Occlusion of an evaluation window's history by the node-dropout process that training uses
+// (spec 6.4 as decided in 12.4), so that a model can be scored on held-out windows "with
+// occlusion" exactly as it was trained against it: per window one stretch of the last k frames,
+// k ~ U{1..H}, ending at the present frame; each dynamic joint (the network's nodes) is occluded
+// there independently with probability p. The root translation is never occluded (training does
+// not occlude it either).
+//
+// How an occluded joint enters a forecaster is the forecaster's own convention
+// (PoseForecaster::occluded_input): Motron gets the identity quaternion, as node dropout trains
+// it to; the baselines hold the value the joint had in the last frame before the stretch, the
+// last one seen.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "motron/eval/forecaster.h"
+#include "motron/skeleton.h"
+
+namespace motron {
+
+struct HistoryOcclusion {
+  int frames = 0;           // k: the last k frames up to the present are occluded (0 = none)
+  std::vector<int> joints;  // skeleton indices of the occluded joints, increasing
+
+  bool empty() const { return frames == 0 || joints.empty(); }
+};
+
+// One draw for a window: k uniform in 1..history, then each of skeleton.dynamic_joints() with
+// probability `rate` (in [0, 1]). The same seed gives the same draw. Throws motron::Error for a
+// rate outside [0, 1] or history < 1.
+HistoryOcclusion draw_history_occlusion(const Skeleton& skeleton, int history, double rate,
+                                        uint64_t seed);
+
+// Applies `occ` to `history`, whose last frame is the window's present frame: occluded joints
+// of its last min(k, frames) frames become the identity (kIdentity) or last_seen[joint]
+// (kHoldLastVisible; last_seen is the pose of the frame k before the present, or null when the
+// joint was never seen, which gives the identity as well).
+void apply_history_occlusion(const HistoryOcclusion& occ, OccludedInput mode,
+                             const Quatd* last_seen, PoseSequence* history);
+
+}  // namespace motron

@@ -1,0 +1,177 @@
+// The evaluator's history occlusion (node dropout on held-out windows): the draw follows the
+// training process's law, occluded entries are what each forecaster's convention says, and
+// evaluate_windows hands every forecaster the same occlusion.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "motron/error.h"
+#include "motron/eval/baselines.h"
+#include "motron/eval/evaluator.h"
+#include "motron/eval/history_occlusion.h"
+#include "motron/metrics/metric_table.h"
+
+namespace motron {
+namespace {
+
+// A root (static) with a chain of `dynamic` joints, every joint turning at its own rate.
+Clip turning_clip(int dynamic, int frames) {
+  Clip c;
+  Skeleton& s = c.skeleton;
+  s.name = "turning";
+  for (int j = 0; j <= dynamic; ++j) {
+    s.joints.push_back("J" + std::to_string(j));
+    s.parents.push_back(j - 1);
+    s.offsets.push_back(j == 0 ? Vec3d::Zero() : Vec3d(0.1, 0, 0));
+    s.is_static.push_back(j == 0);
+    s.mirror.push_back(j);
+  }
+  c.fps = 25;
+  c.source = "turning";
+  c.resize(frames);
+  for (int f = 0; f < frames; ++f)
+    for (int j = 1; j <= dynamic; ++j)
+      c.rotation(f, j) = quat_axis_angle<double>(Vec3d::UnitZ(), 0.01 * j * (f + 1));
+  return c;
+}
+
+bool is_identity(const Quatd& q) {
+  return q == quat_identity<double>();
+}
+
+TEST(HistoryOcclusion, DrawFollowsTheNodeDropoutLaw) {
+  const Skeleton s = turning_clip(10, 1).skeleton;
+  const int H = 50, draws = 4000;
+  double occluded = 0, k_sum = 0;
+  int k_min = H, k_max = 0;
+  for (int i = 0; i < draws; ++i) {
+    const HistoryOcclusion o = draw_history_occlusion(s, H, 0.3, window_seed(7, i));
+    for (int j : o.joints) ASSERT_FALSE(s.is_static[j]) << "a static joint was occluded";
+    occluded += o.joints.size();
+    k_sum += o.frames;
+    k_min = std::min(k_min, o.frames);
+    k_max = std::max(k_max, o.frames);
+  }
+  // 40,000 Bernoulli(0.3) draws: sd 0.0023, so 0.01 is four sigma.
+  EXPECT_NEAR(occluded / (10.0 * draws), 0.3, 0.01);
+  // k ~ U{1..50}: mean 25.5, sd of the mean 0.23.
+  EXPECT_NEAR(k_sum / draws, 25.5, 1.0);
+  EXPECT_EQ(k_min, 1);
+  EXPECT_EQ(k_max, H);
+}
+
+TEST(HistoryOcclusion, DrawIsReproducibleAndHonoursTheExtremes) {
+  const Skeleton s = turning_clip(6, 1).skeleton;
+  const HistoryOcclusion a = draw_history_occlusion(s, 20, 0.5, 123);
+  const HistoryOcclusion b = draw_history_occlusion(s, 20, 0.5, 123);
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(a.joints, b.joints);
+  EXPECT_TRUE(draw_history_occlusion(s, 20, 0.0, 123).empty());
+  EXPECT_EQ(draw_history_occlusion(s, 20, 1.0, 123).joints, s.dynamic_joints());
+  EXPECT_THROW(draw_history_occlusion(s, 20, 1.5, 1), Error);
+  EXPECT_THROW(draw_history_occlusion(s, 20, -0.1, 1), Error);
+  EXPECT_THROW(draw_history_occlusion(s, 0, 0.5, 1), Error);
+}
+
+TEST(HistoryOcclusion, ApplyReplacesExactlyTheStretch) {
+  const Clip c = turning_clip(3, 30);
+  HistoryOcclusion occ;
+  occ.frames = 4;
+  occ.joints = {1, 3};
+  const PoseSequence raw = slice_clip(c, 10, 8);  // frames 10..17, present 17
+  const Quatd* seen = &c.rotation(17 - 4, 0);
+
+  PoseSequence id = raw, held = raw, never = raw;
+  apply_history_occlusion(occ, OccludedInput::kIdentity, seen, &id);
+  apply_history_occlusion(occ, OccludedInput::kHoldLastVisible, seen, &held);
+  apply_history_occlusion(occ, OccludedInput::kHoldLastVisible, nullptr, &never);
+  for (int f = 0; f < 8; ++f)
+    for (int j = 0; j < 4; ++j) {
+      const bool hit = f >= 4 && (j == 1 || j == 3);
+      if (!hit) {
+        EXPECT_EQ(id.pose(f)[j], raw.pose(f)[j]) << f << " " << j;
+        EXPECT_EQ(held.pose(f)[j], raw.pose(f)[j]) << f << " " << j;
+        continue;
+      }
+      EXPECT_TRUE(is_identity(id.pose(f)[j]));
+      EXPECT_EQ(held.pose(f)[j], c.rotation(13, j));
+      EXPECT_TRUE(is_identity(never.pose(f)[j]));
+    }
+  // A stretch longer than the history covers all of it.
+  occ.frames = 50;
+  PoseSequence all = raw;
+  apply_history_occlusion(occ, OccludedInput::kIdentity, nullptr, &all);
+  for (int f = 0; f < 8; ++f) EXPECT_TRUE(is_identity(all.pose(f)[3]));
+  occ.joints = {4};
+  EXPECT_THROW(apply_history_occlusion(occ, OccludedInput::kIdentity, nullptr, &all), Error);
+}
+
+// Records the history of every query; predicts zero velocity.
+class RecordingForecaster : public PoseForecaster {
+ public:
+  RecordingForecaster(int history, OccludedInput input) : H_(history), input_(input) {}
+  std::string name() const override { return "recording"; }
+  int history_frames() const override { return H_; }
+  OccludedInput occluded_input() const override { return input_; }
+  Forecast predict(const PoseSequence& history, int steps) const override {
+    seen.push_back(history);
+    return ZeroVelocityForecaster().predict(history, steps);
+  }
+  mutable std::vector<PoseSequence> seen;
+
+ private:
+  int H_;
+  OccludedInput input_;
+};
+
+TEST(HistoryOcclusion, EvaluatorGivesEveryForecasterTheSameDraw) {
+  const Clip c = turning_clip(5, 60);
+  std::vector<EvalWindow> windows;
+  for (int p = 20; p < 50; p += 3) windows.push_back({0, p, "turning"});
+  RecordingForecaster motron_like(20, OccludedInput::kIdentity);
+  RecordingForecaster baseline_like(1, OccludedInput::kHoldLastVisible);
+  EvalOptions opt;
+  opt.steps = 5;
+  opt.occlusion_rate = 0.5;
+  opt.occlusion_seed = 99;
+  MetricTable table;
+  evaluate_windows({&c}, windows, {&motron_like, &baseline_like}, opt, &table);
+  ASSERT_EQ(motron_like.seen.size(), windows.size());
+  int identity_entries = 0, held_entries = 0;
+  for (size_t w = 0; w < windows.size(); ++w) {
+    // The stretch is drawn against the longest history (20), for both forecasters.
+    const HistoryOcclusion occ =
+        draw_history_occlusion(c.skeleton, 20, 0.5, window_seed(opt.occlusion_seed, w));
+    const int present = windows[w].present;
+    const PoseSequence& a = motron_like.seen[w];
+    const PoseSequence& b = baseline_like.seen[w];
+    for (int f = 0; f < 20; ++f)
+      for (int j = 0; j < 6; ++j) {
+        const bool hit = f >= 20 - occ.frames &&
+                         std::find(occ.joints.begin(), occ.joints.end(), j) != occ.joints.end();
+        const Quatd truth = c.rotation(present - 19 + f, j);
+        if (hit) ++identity_entries;
+        EXPECT_EQ(a.pose(f)[j], hit ? quat_identity<double>() : truth) << w << " " << f;
+      }
+    for (int j = 0; j < 6; ++j) {
+      const bool hit = std::find(occ.joints.begin(), occ.joints.end(), j) != occ.joints.end();
+      if (hit) ++held_entries;
+      EXPECT_EQ(b.pose(0)[j], c.rotation(hit ? present - occ.frames : present, j)) << w;
+    }
+  }
+  EXPECT_GT(identity_entries, 0);
+  EXPECT_GT(held_entries, 0);
+
+  // Without occlusion, the raw slices.
+  motron_like.seen.clear();
+  baseline_like.seen.clear();
+  opt.occlusion_rate = 0;
+  evaluate_windows({&c}, windows, {&motron_like, &baseline_like}, opt, &table);
+  for (size_t w = 0; w < windows.size(); ++w)
+    EXPECT_EQ(motron_like.seen[w].rotations, slice_clip(c, windows[w].present - 19, 20).rotations);
+  opt.occlusion_rate = 2;
+  EXPECT_THROW(evaluate_windows({&c}, windows, {&motron_like}, opt, &table), Error);
+}
+
+}  // namespace
+}  // namespace motron

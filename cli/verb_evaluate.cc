@@ -67,6 +67,11 @@ const char* metric_label(const std::string& m) {
   if (m == "apd") return "APD (m)";
   if (m == "ade") return "ADE (m)";
   if (m == "fde") return "FDE (m)";
+  if (m == "angle_error_rad_visible") return "Joint angle error of visible joints (rad, geodesic)";
+  if (m == "angle_error_rad_occluded")
+    return "Joint angle error of occluded joints (rad, geodesic)";
+  if (m == "rotation_std_rad_visible") return "Predicted rotation std of visible joints (rad)";
+  if (m == "rotation_std_rad_occluded") return "Predicted rotation std of occluded joints (rad)";
   if (m == "root_error_m")
     return "Root position error (m, world; zero_velocity = hold still, constant_velocity = last "
            "velocity)";

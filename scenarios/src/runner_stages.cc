@@ -12,15 +12,6 @@
 
 namespace motron::scenarios::runner {
 
-namespace {
-
-double geodesic(const Quatd& a, const Quatd& b) {
-  const double d = std::min(1.0, std::fabs(a.dot(b)) / (a.norm() * b.norm()));
-  return 2 * std::acos(d);
-}
-
-}  // namespace
-
 // The human at its true pose for t, and mj_forward: every later stage (distances, sensing, the
 // safety layer's iso rule, rendering) reads the scene in this state.
 void replay_human(RunState& r) {
@@ -174,8 +165,9 @@ void score_forecast(RunState& r) {
     for (int j = 0; j < J; ++j) {
       if (!r.dynamic[size_t(j)]) continue;
       const std::string g = vis_now[j] ? "visible" : "occluded";
-      M.add("joint_angle_error_rad", hms, g, geodesic(pred[size_t(j)], truth_pose[size_t(j)]));
-      M.add("joint_angle_error_rad", hms, "all", geodesic(pred[size_t(j)], truth_pose[size_t(j)]));
+      const double angle = rotation_angle_between(pred[size_t(j)], truth_pose[size_t(j)]);
+      M.add("joint_angle_error_rad", hms, g, angle);
+      M.add("joint_angle_error_rad", hms, "all", angle);
       M.add("joint_position_error_mm", hms, g, 1000 * (pp[size_t(j)] - tp[size_t(j)]).norm());
       M.add("joint_position_error_mm", hms, "all", 1000 * (pp[size_t(j)] - tp[size_t(j)]).norm());
       if (forecast->distribution) {

@@ -73,6 +73,35 @@ FlatTrajectory flatten(const Skeleton& skel, const PoseSequence& seq,
   return m;
 }
 
+// Under occlusion, the imperfect-data figures per step: the mean geodesic error of the point
+// estimate and the mean predicted rotation std, over the occluded joints and over the visible
+// dynamic ones (a group with no joint in this window adds nothing).
+void score_occlusion_groups(const Skeleton& skel, const HistoryOcclusion& occ,
+                            const PoseForecaster& f, const Forecast& fc, const PoseSequence& truth,
+                            const std::string& action, MetricTable* table) {
+  const int T = truth.frames();
+  std::vector<int> groups[2];  // 0 visible, 1 occluded
+  for (int j : skel.dynamic_joints())
+    groups[std::find(occ.joints.begin(), occ.joints.end(), j) != occ.joints.end()].push_back(j);
+  const char* suffix[2] = {"_visible", "_occluded"};
+  for (int g = 0; g < 2; ++g) {
+    if (groups[g].empty()) continue;
+    std::vector<double> angle(T, 0.0), sd(T, 0.0);
+    for (int t = 0; t < T; ++t)
+      for (int j : groups[g]) {
+        angle[t] += rotation_angle_between(fc.point.pose(t)[j], truth.pose(t)[j]);
+        if (fc.distribution) sd[t] += fc.distribution->rotation_std(t, j);
+      }
+    for (int t = 0; t < T; ++t) {
+      angle[t] /= groups[g].size();
+      sd[t] /= groups[g].size();
+    }
+    table->add(f.point_method(), action, std::string("angle_error_rad") + suffix[g], angle);
+    if (fc.distribution)
+      table->add(f.name(), action, std::string("rotation_std_rad") + suffix[g], sd);
+  }
+}
+
 void score_samples(const Skeleton& skel, const std::vector<PoseSequence>& samples,
                    const PoseSequence& truth, const std::vector<int>& joints, int steps,
                    const std::string& method, const std::string& action, MetricTable* table) {
@@ -130,6 +159,8 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
             : HistoryOcclusion();
     for (const PoseForecaster* f : forecasters) {
       const Forecast fc = f->predict(window_history(clip, win, *f, occ), T);
+      if (options.occlusion_rate > 0)
+        score_occlusion_groups(skel, occ, *f, fc, truth, win.action, table);
       const bool root = options.root_position && f->predicts_root_position();
       const PointErrors pe = point_errors(skel, fc.point, truth);
       table->add(f->point_method(), win.action, "mae_l2", pe.mae_l2);

@@ -1,5 +1,6 @@
 #include "motron/metrics/pose_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "motron/kinematics.h"
@@ -57,6 +58,11 @@ std::vector<int> movable_joints(const Skeleton& skel) {
     if (!fixed_pos[j]) out.push_back(j);
   }
   return out;
+}
+
+double rotation_angle_between(const Quatd& a, const Quatd& b) {
+  const double d = std::min(1.0, std::fabs(a.dot(b)) / (a.norm() * b.norm()));
+  return 2 * std::acos(d);
 }
 
 }  // namespace motron

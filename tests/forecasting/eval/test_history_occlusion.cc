@@ -3,6 +3,7 @@
 // evaluate_windows hands every forecaster the same occlusion.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "motron/error.h"
@@ -171,6 +172,43 @@ TEST(HistoryOcclusion, EvaluatorGivesEveryForecasterTheSameDraw) {
     EXPECT_EQ(motron_like.seen[w].rotations, slice_clip(c, windows[w].present - 19, 20).rotations);
   opt.occlusion_rate = 2;
   EXPECT_THROW(evaluate_windows({&c}, windows, {&motron_like}, opt, &table), Error);
+}
+
+// The group metrics in closed form: every joint occluded, zero velocity holding frame present-k,
+// so joint j (turning 0.01 j rad per frame) is off by 0.01 j (k + t) at step t; the mean over
+// joints 1..5 is 0.03 (k + t).
+TEST(HistoryOcclusion, GroupErrorsInClosedForm) {
+  const Clip c = turning_clip(5, 80);
+  std::vector<EvalWindow> windows;
+  for (int p = 30; p < 55; p += 5) windows.push_back({0, p, "turning"});
+  ZeroVelocityForecaster zv;
+  EvalOptions opt;
+  opt.steps = 4;
+  opt.occlusion_rate = 1;
+  opt.occlusion_history = 25;
+  opt.occlusion_seed = 5;
+  MetricTable table;
+  evaluate_windows({&c}, windows, {&zv}, opt, &table);
+  const auto avg = MetricTable::Average::kOverWindows;
+  for (int t = 1; t <= 4; ++t) {
+    double expected = 0;
+    for (size_t w = 0; w < windows.size(); ++w)
+      expected += 0.03 * (draw_history_occlusion(c.skeleton, 25, 1, window_seed(5, w)).frames + t);
+    expected /= windows.size();
+    EXPECT_NEAR(table.value("zero_velocity", "average", "angle_error_rad_occluded", t, avg),
+                expected, 1e-9)
+        << t;
+  }
+  // Nothing visible, and no distribution: those cells stay empty.
+  EXPECT_TRUE(
+      std::isnan(table.value("zero_velocity", "average", "angle_error_rad_visible", 1, avg)));
+  EXPECT_TRUE(
+      std::isnan(table.value("zero_velocity", "average", "rotation_std_rad_occluded", 1, avg)));
+  // Without occlusion there are no group metrics at all.
+  MetricTable clean;
+  opt.occlusion_rate = 0;
+  evaluate_windows({&c}, windows, {&zv}, opt, &clean);
+  for (const std::string& m : clean.metrics()) EXPECT_EQ(m.find("_occluded"), std::string::npos);
 }
 
 }  // namespace

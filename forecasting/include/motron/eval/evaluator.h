@@ -7,6 +7,10 @@
 //   <name>                kde_nll, apd, ade, fde          (with samples > 0)
 //   <point_method>, mlmode, bo<N>   root_error_m          (with root_position, forecasters that
 //                                                          predict the root position)
+//   <point_method>        angle_error_rad_{visible,occluded}  (with occlusion_rate > 0: mean
+//                                                          geodesic joint error of each group)
+//   <name>                rotation_std_rad_{visible,occluded} (with occlusion, distributions:
+//                                                          mean predicted rotation std)
 // Static joints of every prediction (points, modes, samples) are set to the identity first;
 // the ground truth is the raw clip. Distances are in mm for mpjpe_mm and metres for apd/ade/fde
 // and root_error_m. For the baselines, zero_velocity's root_error_m is the "hold still" root and

@@ -25,6 +25,9 @@ double mae_l2(const Quatd* pred, const Quatd* truth, int joints);
 // static joints included). In the skeleton's units (metres); multiply by 1000 for mm.
 double mpjpe(const Skeleton& skel, const Quatd* pred, const Quatd* truth);
 
+// Geodesic angle between two rotations in radians, in [0, pi]; q and -q are the same rotation.
+double rotation_angle_between(const Quatd& a, const Quatd& b);
+
 // World positions of one pose with the root rotation ignored and the root at the origin (the FK
 // of spec 7.3), in the skeleton's units.
 std::vector<Vec3d> root_relative_positions(const Skeleton& skel, const Quatd* pose);

@@ -46,6 +46,7 @@ struct EvaluateArgs {
   int history = 50;
   double horizon_ms = 0.0;
   double occlusion = 0.0;
+  std::string occluded_input = "identity";
 };
 
 // The reported horizons of spec 8 (80 ... 1000 ms), as steps at the model's rate.
@@ -152,6 +153,8 @@ void run_evaluate(const EvaluateArgs& a) {
     motron = std::make_unique<MotronPoseForecaster>(model_from_checkpoint(*ckpt, a.checkpoint),
                                                     ckpt->skeleton, history, horizon);
     if (a.sign_rule == "first-frame") motron->set_sign_rule(SignRule::kFirstFrame);
+    if (a.occluded_input == "last-seen")
+      motron->set_occluded_input(OccludedInput::kHoldLastVisible);
     forecasters.insert(forecasters.begin(), motron.get());
   } else if (a.samples > 0) {
     std::fprintf(stderr, "evaluate: --samples needs a Motron checkpoint; ignored\n");
@@ -203,6 +206,7 @@ void run_evaluate(const EvaluateArgs& a) {
       {"samples", std::to_string(a.samples)},
       {"seed", std::to_string(a.seed)},
       {"occlusion_rate", fmt_number(a.occlusion)},
+      {"occluded_input", a.occluded_input},
       {"windows", std::to_string(total)},
       {"average", data.average_over_actions ? "mean of per-action means" : "mean over windows"}};
   write_file_atomically(a.out + "/metrics.csv", metric_rows_to_csv(rows));
@@ -237,6 +241,11 @@ void add_evaluate_verb(CLI::App& app) {
                   "Occlude the history as node dropout does in training: per window the last k "
                   "~ U{1..H} frames, each dynamic joint with this probability (Motron sees the "
                   "identity, the baselines the last value seen; --seed seeds the draws)")
+      ->capture_default_str();
+  cmd->add_option("--occluded-input", a->occluded_input,
+                  "How Motron takes an occluded joint under --occlusion: identity (as node dropout "
+                  "trains it) or last-seen (the value before the stretch, as the baselines)")
+      ->check(CLI::IsMember({"identity", "last-seen"}))
       ->capture_default_str();
   cmd->add_flag("--baselines-only", a->baselines_only,
                 "Score only the zero- and constant-velocity baselines (no checkpoint needed)");

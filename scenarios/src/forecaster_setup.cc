@@ -61,8 +61,10 @@ ScenarioForecaster make_scenario_forecaster(const Scenario& s, const Clip& clip,
                              " is longer than the model's " +
                              std::to_string(int(ck.model.horizon * 1000 / out.fps)) + " ms (" +
                              spec.checkpoint + ")");
-      out.forecaster = std::make_unique<MotronPoseForecaster>(
+      auto motron = std::make_unique<MotronPoseForecaster>(
           model_from_checkpoint(ck, spec.checkpoint), ck.skeleton, out.history, ck.model.horizon);
+      motron->set_occluded_input(spec.occluded_input);
+      out.forecaster = std::move(motron);
       out.label = "Motron (" + ck.skeleton.name + ")";
       break;
     }

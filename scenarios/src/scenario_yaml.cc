@@ -83,6 +83,10 @@ void read_forecaster(YamlFields f, ForecasterSpec* s) {
   s->horizon_s = horizon_ms / 1000;
   f.number("fps", &s->fps, 1, 1000);
   f.integer("history", &s->history, 2, 10000);
+  std::string occluded = s->occluded_input == OccludedInput::kIdentity ? "identity" : "last-seen";
+  f.choice("occluded_input", &occluded, {"identity", "last-seen"});
+  s->occluded_input =
+      occluded == "identity" ? OccludedInput::kIdentity : OccludedInput::kHoldLastVisible;
   f.finish();
 }
 

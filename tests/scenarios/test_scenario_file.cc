@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "motron/error.h"
+#include "motron/scenarios/forecaster_setup.h"
 #include "motron/scenarios/scenario_yaml.h"
+#include "motron/sim/mocap_import.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {
@@ -47,6 +49,27 @@ TEST(ScenarioFile, DefaultsAndUnits) {
   EXPECT_EQ(s.forecast_every, 1);
   EXPECT_DOUBLE_EQ(s.duration_s, 3.0);
   EXPECT_FALSE(s.render.enabled);
+  EXPECT_EQ(s.forecaster.occluded_input, OccludedInput::kIdentity);
+}
+
+// forecaster.occluded_input reaches Motron's adapter; the baselines keep holding the last value.
+TEST(ScenarioFile, OccludedInputReachesTheForecaster) {
+  const std::string dir = test::scratch_dir("scenario_occluded_input");
+  const std::string path =
+      test::write_text(dir + "/s.yaml", test::crossing_yaml(test::walk_clip(), "", "motron"));
+  const Clip clip = sim::import_clip(test::walk_clip());
+  const Scenario identity = load_scenario(path);
+  EXPECT_EQ(make_scenario_forecaster(identity, clip, nullptr).forecaster->occluded_input(),
+            OccludedInput::kIdentity);
+  const Scenario seen = load_scenario(path, {"forecaster.occluded_input=last-seen"});
+  EXPECT_EQ(seen.forecaster.occluded_input, OccludedInput::kHoldLastVisible);
+  const ScenarioForecaster fc = make_scenario_forecaster(seen, clip, nullptr);
+  EXPECT_EQ(fc.forecaster->occluded_input(), OccludedInput::kHoldLastVisible);
+  EXPECT_EQ(fc.occluded, OccludedInput::kHoldLastVisible);
+  const Scenario zv = load_scenario(path, {"forecaster.type=zero-velocity"});
+  EXPECT_EQ(make_scenario_forecaster(zv, clip, nullptr).occluded, OccludedInput::kHoldLastVisible);
+  const std::string e = error_of(kGood, {"forecaster.occluded_input=zero"});
+  EXPECT_NE(e.find("forecaster.occluded_input must be one of"), std::string::npos) << e;
 }
 
 TEST(ScenarioFile, OverridesApplyAndAreNamedWhenWrong) {

@@ -62,8 +62,11 @@ class MotronPoseForecaster : public PoseForecaster {
   int history_frames() const override { return history_; }
   // True for models with the position branch (spec 13); without it the root is held.
   bool predicts_root_position() const override;
-  // Occluded joints enter as the identity, as node dropout trains the network.
-  OccludedInput occluded_input() const override { return OccludedInput::kIdentity; }
+  // Occluded joints enter as the identity by default, as node dropout trains the network;
+  // kHoldLastVisible feeds the last value seen instead (better joint errors, no uncertainty
+  // flag: the network believes it sees the joint). Set by the caller that occludes.
+  OccludedInput occluded_input() const override { return occluded_; }
+  void set_occluded_input(OccludedInput input) { occluded_ = input; }
   // Point = W-Mean, modes = component means with pi, distribution = NLL and sampling (spec 5.2,
   // one k per sample shared by rotations and position, decision 13.9.6). Not thread-safe.
   Forecast predict(const PoseSequence& history, int steps) const override;
@@ -83,6 +86,7 @@ class MotronPoseForecaster : public PoseForecaster {
   void fill_forecast(const std::shared_ptr<MotronDistribution>& d, int steps, Forecast* out) const;
   Skeleton skeleton_;
   int history_, horizon_;
+  OccludedInput occluded_ = OccludedInput::kIdentity;
   std::unique_ptr<Impl> impl_;
 };
 

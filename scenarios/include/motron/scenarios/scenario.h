@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "motron/eval/forecaster.h"
 #include "motron/quat.h"
 #include "motron/scenarios/occlusion.h"
 
@@ -56,6 +57,9 @@ struct ForecasterSpec {
   double horizon_s = 1.0;  // how far each query forecasts
   double fps = 25;         // model rate of the baselines/oracle (Motron: its own)
   int history = 50;        // baselines/oracle history frames (Motron: its own)
+  // How Motron takes an occluded joint: the identity (what node dropout trains) or the last
+  // value seen. The baselines always hold the last value seen.
+  OccludedInput occluded_input = OccludedInput::kIdentity;
 };
 
 enum class SafetyRule { kForecast, kIso, kNone };

@@ -61,5 +61,18 @@ fi
   echo "angle error (rad), averaged over the run's unpadded queries."
   echo
   bash scripts/imperfect_data.sh "$OUT/imperfect_data"
+  if [ -d ../shared/data/bandai ]; then
+    echo
+    echo "## The simulator model on validation windows with occlusion"
+    echo
+    echo "\`bash scripts/occlusion_validation.sh\`: the validation windows above with each history occluded by the"
+    echo "training's node-dropout process (\`evaluate --occlusion P\`: one stretch of the last k ~ U{1..50} frames per"
+    echo "window, each joint occluded there with probability P), Motron taking an occluded joint as the identity"
+    echo "(what node dropout trains, the default) or as the last value seen (\`--occluded-input last-seen\`,"
+    echo "\`forecaster.occluded_input: last-seen\` in a scenario); zero velocity holds the last value seen."
+    echo "Joint errors are geodesic; MAE-L2 is over all joints, the occluded ones included."
+    echo
+    bash scripts/occlusion_validation.sh "$OUT/occlusion_validation" motron_sim_bandai=models/motron_sim_bandai.ckpt
+  fi
 } >> docs/RESULTS.md
 echo "wrote docs/RESULTS.md"

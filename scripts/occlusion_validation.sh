@@ -7,13 +7,14 @@
 # one Markdown table; the metrics stay in OUT_DIR.
 #   bash scripts/occlusion_validation.sh OUT_DIR LABEL=CKPT [LABEL=CKPT ...]
 # Environment: RATES (default "0 0.2 0.4"), SEED (default 1), CONFIG (default
-# configs/sim_bandai.yaml). Needs a built tree and the Bandai data.
+# configs/sim_bandai.yaml), MOTRON_SIM (default ./build/motron-sim). Needs a built tree and the
+# clips of the config (the Bandai data for the default).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 2 ] || { sed -n 2,9p "$0" >&2; exit 2; }
+[ $# -ge 2 ] || { sed -n 2,11p "$0" >&2; exit 2; }
 OUT="$1"
 shift
-B=./build/motron-sim
+B="${MOTRON_SIM:-./build/motron-sim}"
 RATES="${RATES:-0 0.2 0.4}"
 SEED="${SEED:-1}"
 CONFIG="${CONFIG:-configs/sim_bandai.yaml}"

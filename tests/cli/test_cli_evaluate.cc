@@ -362,6 +362,54 @@ TEST(CliEvaluate, ResultsScriptsTakeTheConfigsValidationClipsAndWriteRootTables)
   EXPECT_NE(md.find("| best of 5 modes | "), std::string::npos) << md;
 }
 
+// scripts/occlusion_validation.sh on a tiny position model and the walk clip: one row per model,
+// rate and occluded input, zero velocity once per rate, with the values evaluate wrote.
+TEST(CliEvaluate, OcclusionValidationScriptTabulatesEveryCase) {
+  MOTRON_REQUIRE_CLI();
+  MOTRON_REQUIRE(run_shell("python3 -c pass").status == 0, "python3");
+  const std::string dir = scratch_dir("cli_occlusion_validation");
+  std::filesystem::create_directories(dir + "/a");
+  std::filesystem::create_directories(dir + "/cfg");
+  write_walk_clip(dir + "/a");
+  std::ofstream(dir + "/cfg/c.yaml") << "train:\n  val_data:\n    - ../a/walk_1.mclip\n";
+  ModelConfig cfg;
+  cfg.history = 6;
+  cfg.horizon = 25;
+  cfg.latent = 5;
+  cfg.position = true;
+  cfg.encoder_hidden = cfg.bottleneck = cfg.decoder_hidden = cfg.output_size = 8;
+  Model<float> model(net_shape(cfg, h36m_skeleton()));
+  init_model(model, 5);
+  Checkpoint ck;
+  ck.model = cfg;
+  ck.skeleton = h36m_skeleton();
+  ck.params = params_to_blocks(model);
+  save_checkpoint(dir + "/p.ckpt", ck);
+  const CliRun r =
+      run_shell("MOTRON_SIM=" + cli_path() + " CONFIG=" + dir + "/cfg/c.yaml RATES='0 0.5' bash " +
+                source_path("scripts/occlusion_validation.sh") + " " + dir + "/out one=" + dir +
+                "/p.ckpt two=" + dir + "/p.ckpt");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto count = [&](const std::string& s) {
+    size_t n = 0;
+    for (size_t at = r.out.find(s); at != std::string::npos; at = r.out.find(s, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("\n| one | "), 3u) << r.out;  // rate 0 identity, 0.5 identity and last-seen
+  EXPECT_EQ(count("\n| two | 0.5 | last-seen | "), 1u) << r.out;
+  EXPECT_EQ(count("\n| zero velocity | "), 2u) << r.out;
+  // Zero velocity lags RightUpLeg's 0.1 rad per frame: 1.0 rad at 400 ms, 2.5 at 1000 ms.
+  EXPECT_NE(r.out.find("| zero velocity | 0 | last-seen | 1.000 / 2.500 |"), std::string::npos)
+      << r.out;
+  const std::string csv = read_file(dir + "/out/one_r0.5_last-seen/metrics.csv");
+  EXPECT_NE(csv.find("wmean,average,400,angle_error_rad_occluded,"), std::string::npos);
+  EXPECT_NE(read_file(dir + "/out/one_r0.5_last-seen/metrics.json")
+                .find("\"occluded_input\": \"last-seen\""),
+            std::string::npos);
+  const CliRun usage = run_shell("bash " + source_path("scripts/occlusion_validation.sh"));
+  EXPECT_EQ(usage.status, 2) << usage.out;
+}
+
 // numpy's legacy RandomState(seed).randint(low, high) (spec 8 and 12.6), written out here
 // independently of motron/eval/windows.h.
 struct LegacyRandint {

@@ -67,6 +67,24 @@ std::string write_walk_clip(const std::string& dir) {
   return path;
 }
 
+// A tiny randomly initialised H3.6M-skeleton model with the position branch (history 6, hidden
+// sizes 8), saved to `path`.
+void write_tiny_position_model(const std::string& path, int horizon, uint64_t seed) {
+  ModelConfig cfg;
+  cfg.history = 6;
+  cfg.horizon = horizon;
+  cfg.latent = 5;
+  cfg.position = true;
+  cfg.encoder_hidden = cfg.bottleneck = cfg.decoder_hidden = cfg.output_size = 8;
+  Model<float> model(net_shape(cfg, h36m_skeleton()));
+  init_model(model, seed);
+  Checkpoint ck;
+  ck.model = cfg;
+  ck.skeleton = h36m_skeleton();
+  ck.params = params_to_blocks(model);
+  save_checkpoint(path, ck);
+}
+
 TEST(CliEvaluate, BaselinesOnAWindowsCsv) {
   MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_csv");
@@ -225,20 +243,11 @@ TEST(CliEvaluate, PositionModelReportsTheRootError) {
   MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_root_motron");
   const std::string clip = write_walk_clip(dir);
-  ModelConfig cfg;
-  cfg.history = 6;
-  cfg.horizon = 5;
-  cfg.latent = 5;
-  cfg.position = true;
-  cfg.encoder_hidden = cfg.bottleneck = cfg.decoder_hidden = cfg.output_size = 8;
-  Model<float> model(net_shape(cfg, h36m_skeleton()));
-  init_model(model, 8);
-  Checkpoint ck;
-  ck.model = cfg;
-  ck.skeleton = h36m_skeleton();
-  ck.params = params_to_blocks(model);
   const std::string ckpt = dir + "/tiny_position.ckpt";
-  save_checkpoint(ckpt, ck);
+  write_tiny_position_model(ckpt, 5, 8);
+  const Checkpoint ck = load_checkpoint(ckpt);
+  const ModelConfig& cfg = ck.model;
+  const Model<float> model = model_from_checkpoint(ck, ckpt);
   const CliRun r = run_cli("evaluate --checkpoint " + ckpt + " --data " + dir +
                            " --protocol stride:10 --out " + dir + "/out");
   ASSERT_EQ(r.status, 0) << r.out;
@@ -324,19 +333,7 @@ TEST(CliEvaluate, ResultsScriptsTakeTheConfigsValidationClipsAndWriteRootTables)
       << bad.out;
 
   // A position model with the full 1 s horizon on the walk clip (0.05 m per frame).
-  ModelConfig cfg;
-  cfg.history = 6;
-  cfg.horizon = 25;
-  cfg.latent = 5;
-  cfg.position = true;
-  cfg.encoder_hidden = cfg.bottleneck = cfg.decoder_hidden = cfg.output_size = 8;
-  Model<float> model(net_shape(cfg, h36m_skeleton()));
-  init_model(model, 12);
-  Checkpoint ck;
-  ck.model = cfg;
-  ck.skeleton = h36m_skeleton();
-  ck.params = params_to_blocks(model);
-  save_checkpoint(dir + "/p.ckpt", ck);
+  write_tiny_position_model(dir + "/p.ckpt", 25, 12);
   const CliRun ev = run_cli("evaluate --checkpoint " + dir + "/p.ckpt --data " + dir +
                             "/a --protocol stride:10 --out " + dir + "/out");
   ASSERT_EQ(ev.status, 0) << ev.out;
@@ -372,19 +369,7 @@ TEST(CliEvaluate, OcclusionValidationScriptTabulatesEveryCase) {
   std::filesystem::create_directories(dir + "/cfg");
   write_walk_clip(dir + "/a");
   std::ofstream(dir + "/cfg/c.yaml") << "train:\n  val_data:\n    - ../a/walk_1.mclip\n";
-  ModelConfig cfg;
-  cfg.history = 6;
-  cfg.horizon = 25;
-  cfg.latent = 5;
-  cfg.position = true;
-  cfg.encoder_hidden = cfg.bottleneck = cfg.decoder_hidden = cfg.output_size = 8;
-  Model<float> model(net_shape(cfg, h36m_skeleton()));
-  init_model(model, 5);
-  Checkpoint ck;
-  ck.model = cfg;
-  ck.skeleton = h36m_skeleton();
-  ck.params = params_to_blocks(model);
-  save_checkpoint(dir + "/p.ckpt", ck);
+  write_tiny_position_model(dir + "/p.ckpt", 25, 5);
   const CliRun r =
       run_shell("MOTRON_SIM=" + cli_path() + " CONFIG=" + dir + "/cfg/c.yaml RATES='0 0.5' bash " +
                 source_path("scripts/occlusion_validation.sh") + " " + dir + "/out one=" + dir +

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -358,18 +359,47 @@ std::string crc_text(uint32_t c) {
   return b;
 }
 
+// The inverse of crc_text: 1 to 8 hexadecimal digits and nothing else (std::stoul alone took
+// "12ab zz" as 0x12ab).
+uint32_t parse_crc_text(const std::string& text, const std::string& where) {
+  const bool hex =
+      !text.empty() && text.size() <= 8 &&
+      std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
+  if (!hex)
+    throw Error(where + ": not a study plan (an input's crc32 '" + text +
+                "' is not 1 to 8 hexadecimal digits)");
+  return static_cast<uint32_t>(std::stoul(text, nullptr, 16));
+}
+
 }  // namespace
 
 std::string input_difference(const Study& recorded, const Study& now) {
-  for (const InputFile& a : recorded.inputs)
-    for (const InputFile& b : now.inputs) {
-      if (input_key(recorded, a) != input_key(now, b)) continue;
-      if (a.size == b.size && a.crc32 == b.crc32) break;
-      return b.path + " has changed since the study plan recorded it (" + std::to_string(a.size) +
-             " bytes, CRC-32 " + crc_text(a.crc32) + ", modified " + a.mtime + "; now " +
-             std::to_string(b.size) + " bytes, CRC-32 " + crc_text(b.crc32) + ", modified " +
-             b.mtime + "): the folder's runs would mix two versions of it";
-    }
+  // Plans written before inputs were recorded have none: nothing to compare.
+  if (recorded.inputs.empty()) return "";
+  for (const InputFile& a : recorded.inputs) {
+    const InputFile* match = nullptr;
+    for (const InputFile& b : now.inputs)
+      if (input_key(recorded, a) == input_key(now, b)) match = &b;
+    if (!match)
+      return a.path +
+             " is an input of the recorded study plan but not of this one: the runs "
+             "would not read the same files";
+    const InputFile& b = *match;
+    if (a.size == b.size && a.crc32 == b.crc32) continue;
+    return b.path + " has changed since the study plan recorded it (" + std::to_string(a.size) +
+           " bytes, CRC-32 " + crc_text(a.crc32) + ", modified " + a.mtime + "; now " +
+           std::to_string(b.size) + " bytes, CRC-32 " + crc_text(b.crc32) + ", modified " +
+           b.mtime + "): the folder's runs would mix two versions of it";
+  }
+  for (const InputFile& b : now.inputs) {
+    bool recorded_too = false;
+    for (const InputFile& a : recorded.inputs)
+      recorded_too = recorded_too || input_key(recorded, a) == input_key(now, b);
+    if (!recorded_too)
+      return b.path +
+             " is an input of this study but not of the recorded study plan: the runs "
+             "would not read the same files";
+  }
   return "";
 }
 
@@ -489,14 +519,14 @@ Study parse_study_plan(const std::string& text, const std::string& where) {
       in.path = f["file"].Scalar();
       in.size = f["size"].as<long long>();
       in.mtime = f["mtime"].Scalar();
-      in.crc32 = static_cast<uint32_t>(std::stoul(f["crc32"].Scalar(), nullptr, 16));
+      in.crc32 = parse_crc_text(f["crc32"].Scalar(), where);
       st.inputs.push_back(in);
     }
     return st;
   } catch (const YAML::Exception& e) {
     throw Error(where + ": not a study plan (" + e.msg + ")");
-  } catch (const std::logic_error& e) {  // std::stoul of inputs.N.crc32
-    throw Error(where + ": not a study plan (an input's crc32 is not a hexadecimal number)");
+  } catch (const std::logic_error& e) {
+    throw Error(where + ": not a study plan (" + e.what() + ")");
   }
 }
 

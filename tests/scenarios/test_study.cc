@@ -82,6 +82,48 @@ TEST(Study, GridZipSeedsExpandInOrder) {
   EXPECT_EQ(study_plan_text(back), study_plan_text(st));
 }
 
+// Recorded inputs against a new plan's: a changed file, a file only one side reads, and a plan
+// with a malformed crc32, each refused with a message naming it.
+TEST(Study, InputDifferenceNamesChangedMissingAndExtraFiles) {
+  Study rec, now;
+  rec.inputs = {{"/d/a.ckpt", 10, "t", 0x1234abcdu}, {"/d/b.bvh", 20, "t", 0x5u}};
+  now.inputs = rec.inputs;
+  EXPECT_EQ(input_difference(rec, now), "");
+  now.inputs[1].crc32 = 0x6u;
+  EXPECT_NE(input_difference(rec, now).find("/d/b.bvh has changed since"), std::string::npos);
+  now.inputs = {rec.inputs[0]};
+  EXPECT_NE(input_difference(rec, now).find(
+                "/d/b.bvh is an input of the recorded study plan but not of this one"),
+            std::string::npos)
+      << input_difference(rec, now);
+  now.inputs = rec.inputs;
+  now.inputs.push_back({"/d/c.bvh", 30, "t", 0x7u});
+  EXPECT_NE(input_difference(rec, now).find(
+                "/d/c.bvh is an input of this study but not of the recorded study plan"),
+            std::string::npos)
+      << input_difference(rec, now);
+  // A plan from before inputs were recorded has nothing to compare.
+  EXPECT_EQ(input_difference(Study(), now), "");
+
+  rec.base_path = "/d/base.yaml";
+  rec.path = "/d/study.yaml";
+  const std::string text = study_plan_text(rec);
+  EXPECT_EQ(parse_study_plan(text, "plan.yaml").inputs[0].crc32, 0x1234abcdu);
+  for (const std::string bad : {"1234abcd zz", "", "123456789", "-1"}) {
+    std::string t = text;
+    const size_t at = t.find("1234abcd");
+    ASSERT_NE(at, std::string::npos) << t;
+    t.replace(at, 8, bad.empty() ? "\"\"" : bad);
+    try {
+      parse_study_plan(t, "plan.yaml");
+      ADD_FAILURE() << "accepted crc32 '" << bad << "'";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("plan.yaml: not a study plan"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Study, NoSweepIsOneRun) {
   const Study st = load_study(write_study("single", "base: base.yaml\n"));
   ASSERT_EQ(st.runs.size(), 1u);

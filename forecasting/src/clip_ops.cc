@@ -106,14 +106,19 @@ Clip sample_uniform(const Clip& clip, double start, double step, double out_fps)
 
 }  // namespace
 
+int integer_frame_ratio(double source_fps, double target_fps) {
+  const double ratio = source_fps / target_fps;
+  if (!std::isfinite(ratio)) return 0;
+  const double k = std::round(ratio);
+  return k >= 1 && k <= 1e6 && std::abs(ratio - k) < 1e-9 * k ? static_cast<int>(k) : 0;
+}
+
 Clip resample(const Clip& clip, double target_fps, int phase) {
   if (!(target_fps > 0) || !std::isfinite(target_fps))
     throw Error(who(clip) + ": target frame rate must be positive");
   if (phase < 0) throw Error(who(clip) + ": resampling phase must be >= 0");
   const double ratio = clip.fps / target_fps;
-  const double k = std::round(ratio);
-  if (k >= 1 && std::abs(ratio - k) < 1e-9 * k) {
-    const int step = static_cast<int>(k);
+  if (const int step = integer_frame_ratio(clip.fps, target_fps)) {
     if (phase >= step)
       throw Error(who(clip) + ": phase " + std::to_string(phase) +
                   " must be below the decimation " + "factor " + std::to_string(step));

@@ -144,8 +144,8 @@ std::vector<TrainingSequence> file_sequences(const std::string& path, const Skel
     if (!masks.empty()) masks.push_back(mirror_mask(masks[0], clip.skeleton));
   }
   const double ratio = clip.fps / fps;
-  const int k = static_cast<int>(std::lround(ratio));
-  const bool integer = k >= 1 && std::abs(ratio - k) < 1e-6;
+  const int k = integer_frame_ratio(clip.fps, fps);
+  const bool integer = k >= 1;
   std::vector<TrainingSequence> out;
   for (size_t v = 0; v < variants.size(); ++v) {
     const std::string tag = v ? " mirrored" : "";

@@ -68,6 +68,19 @@ TEST(ClipOps, IntegralRatioIsExactDecimationWithPhase) {
   EXPECT_EQ(same.rotations, c.rotations);
 }
 
+// One predicate for "integer ratio": the loader enumerates phases by it and resample decimates by
+// it (they used to differ, 1e-6 against 1e-9 k, so a 50.00001 Hz clip fell between them).
+TEST(ClipOps, IntegerFrameRatio) {
+  EXPECT_EQ(integer_frame_ratio(50, 25), 2);
+  EXPECT_EQ(integer_frame_ratio(25, 25), 1);
+  EXPECT_EQ(integer_frame_ratio(120, 30), 4);
+  EXPECT_EQ(integer_frame_ratio(30, 25), 0);
+  EXPECT_EQ(integer_frame_ratio(25, 50), 0);
+  EXPECT_EQ(integer_frame_ratio(50.00001, 25), 0);
+  EXPECT_EQ(integer_frame_ratio(50 * (1 + 1e-12), 25), 2);
+  EXPECT_EQ(integer_frame_ratio(1e300, 1e-300), 0);
+}
+
 TEST(ClipOps, NonIntegralRatioInterpolates) {
   // 30 -> 25 Hz: constant-rate rotation and translation are reproduced exactly by slerp/lerp.
   const Clip c = spinning_clip(30, 91);  // 3 s

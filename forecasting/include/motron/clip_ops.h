@@ -19,6 +19,10 @@ Clip subclip(const Clip& clip, int begin, int end);
 // phase / clip.fps + i / target_fps that lie inside the clip (e.g. Bandai 30 -> 25 Hz).
 Clip resample(const Clip& clip, double target_fps, int phase = 0);
 
+// The decimation factor k when source_fps / target_fps is an integer (within 1e-9 k), else 0:
+// the test resample() uses, shared so that callers that enumerate phases agree with it.
+int integer_frame_ratio(double source_fps, double target_fps);
+
 // The motion played `speed` times faster (speed > 0), at the same frame rate: the pose at output
 // frame i is the input pose at time i * speed / fps (interpolated as in resample).
 Clip time_scale(const Clip& clip, double speed);

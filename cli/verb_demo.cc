@@ -99,6 +99,12 @@ void robot_study_stage(const DemoContext& ctx) {
           ? (fs::path(ctx.source_dir) / "scenarios" / "examples" / "study_demo.yaml").string()
           : ctx.study;
   const scenarios::Study st = scenarios::load_study(file);
+  // The demo owns its folder: a study left by an earlier version (another study file, another
+  // shipped model) is replaced rather than refused.
+  const std::string stale = scenarios::remove_stale_study(st, ctx.out_dir);
+  if (!stale.empty())
+    std::fprintf(stderr, "demo: %s: replacing the previous demo study: %s\n", ctx.out_dir.c_str(),
+                 stale.c_str());
   scenarios::StudyOptions o;
   o.out_dir = ctx.out_dir;
   o.jobs = int(std::max(1u, std::min(2u, std::thread::hardware_concurrency())));

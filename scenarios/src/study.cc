@@ -280,6 +280,10 @@ Study load_study(const std::string& path) {
       const std::set<std::string> keys = apply_overrides(tree, r.overrides);
       const Scenario s = parse_scenario(tree, st.base_path, keys);
       r.forecaster = forecaster_name(s.forecaster.kind);
+      // Motron's two occluded-input conventions are different forecasters in the report.
+      if (s.forecaster.kind == ForecasterKind::kMotron &&
+          s.forecaster.occluded_input == OccludedInput::kHoldLastVisible)
+        r.forecaster += " (last seen)";
       r.safety = safety_rule_name(s.safety.rule);
       r.task = task_name(s.robot.task);
       r.seed = s.seed;

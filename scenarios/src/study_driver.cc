@@ -244,6 +244,30 @@ void prepare_study_dir(const Study& study, const std::string& dir) {
   write_file_atomically(plan, study_plan_text(study));
 }
 
+std::string remove_stale_study(const Study& study, const std::string& dir) {
+  const std::string plan = (fs::path(dir) / "plan.yaml").string();
+  if (!fs::exists(plan)) return "";
+  std::string why;
+  try {
+    const Study old = parse_study_plan(read_text(plan), plan);
+    if (!same_plan(old, study))
+      why =
+          "it held another study (" + old.name + ", " + std::to_string(old.runs.size()) + " runs)";
+    else
+      why = input_difference(old, study);
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  if (why.empty()) return "";
+  for (const char* name :
+       {"plan.yaml", "runs", "runs.csv", "results.csv", "report.html", "report"}) {
+    std::error_code ec;
+    fs::remove_all(fs::path(dir) / name, ec);
+    if (ec) throw Error(dir + ": cannot remove the previous study's " + name + ": " + ec.message());
+  }
+  return why;
+}
+
 StudyOutcome run_study(const Study& study, const StudyOptions& opt) {
   const auto t0 = Clock::now();
   if (opt.jobs < 1) throw Error("--jobs must be at least 1");

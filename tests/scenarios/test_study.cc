@@ -10,6 +10,7 @@
 #include "../test_util.h"
 #include "motron/error.h"
 #include "motron/scenarios/study.h"
+#include "motron/scenarios/study_driver.h"
 
 namespace motron::scenarios {
 namespace {
@@ -122,6 +123,65 @@ TEST(Study, InputDifferenceNamesChangedMissingAndExtraFiles) {
           << e.what();
     }
   }
+}
+
+// Motron with occluded_input last-seen is its own forecaster in the plan (and so in the
+// report); the baselines ignore the field.
+TEST(Study, LastSeenMotronIsLabelledApart) {
+  const std::string p = write_study("last_seen",
+                                    "name: last_seen\n"
+                                    "base: base.yaml\n"
+                                    "zip:\n"
+                                    "  - forecaster.type: [motron, motron, zero-velocity]\n"
+                                    "    forecaster.occluded_input: [identity, last-seen, "
+                                    "last-seen]\n");
+  const Study st = load_study(p);
+  ASSERT_EQ(st.runs.size(), 3u);
+  EXPECT_EQ(st.runs[0].forecaster, "motron");
+  EXPECT_EQ(st.runs[1].forecaster, "motron (last seen)");
+  EXPECT_EQ(st.runs[2].forecaster, "zero-velocity");
+  const Study back = parse_study_plan(study_plan_text(st), "plan.yaml");
+  EXPECT_EQ(back.runs[1].forecaster, "motron (last seen)");
+}
+
+// The demo's folder: a previous study's files go when the plan or an input differs, and only
+// those; a matching folder is left alone (so an interrupted demo continues).
+TEST(Study, RemoveStaleStudyTakesOnlyTheStudysFiles) {
+  const Study a = load_study(write_study("stale_a",
+                                         "name: a\nbase: base.yaml\n"
+                                         "grid:\n  seed: [1, 2]\n"));
+  const Study b = load_study(write_study("stale_b",
+                                         "name: b\nbase: base.yaml\n"
+                                         "grid:\n  seed: [1, 2, 3]\n"));
+  const std::string dir = test::scratch_dir("study_stale_folder");
+  auto populate = [&](const Study& st) {
+    fs::create_directories(dir + "/runs/r0000-1");
+    std::ofstream(dir + "/runs/r0000-1/log.txt") << "x";
+    std::ofstream(dir + "/plan.yaml") << study_plan_text(st);
+    for (const char* f : {"/runs.csv", "/results.csv", "/report.html"})
+      std::ofstream(dir + f) << "x";
+    fs::create_directories(dir + "/report");
+    std::ofstream(dir + "/keep.mp4") << "not the study's";
+  };
+  populate(a);
+  EXPECT_EQ(remove_stale_study(a, dir), "");
+  EXPECT_TRUE(fs::exists(dir + "/runs/r0000-1/log.txt"));
+  EXPECT_TRUE(fs::exists(dir + "/plan.yaml"));
+  const std::string why = remove_stale_study(b, dir);
+  EXPECT_NE(why.find("another study (a, 2 runs)"), std::string::npos) << why;
+  for (const char* f :
+       {"/plan.yaml", "/runs", "/runs.csv", "/results.csv", "/report.html", "/report"})
+    EXPECT_FALSE(fs::exists(dir + f)) << f;
+  EXPECT_TRUE(fs::exists(dir + "/keep.mp4"));
+  // The same study with a changed input (the shipped model re-exported): also replaced.
+  populate(a);
+  Study a2 = a;
+  ASSERT_FALSE(a2.inputs.empty());
+  a2.inputs[0].crc32 ^= 1;
+  EXPECT_NE(remove_stale_study(a2, dir).find("has changed since"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/plan.yaml"));
+  // Nothing there: nothing to do.
+  EXPECT_EQ(remove_stale_study(a, dir), "");
 }
 
 TEST(Study, NoSweepIsOneRun) {

@@ -23,10 +23,12 @@ namespace motron::scenarios {
 
 struct StudyRun {
   int index = 0;
-  std::string id;                        // "r0007-0.3_oracle_2"
-  std::vector<std::string> values;       // one per swept field, as YAML flow text
-  std::vector<std::string> overrides;    // fixed + swept "field=value", for `run --set`
-  std::string forecaster, safety, task;  // of the parsed scenario (for the report)
+  std::string id;                      // "r0007-0.3_oracle_2"
+  std::vector<std::string> values;     // one per swept field, as YAML flow text
+  std::vector<std::string> overrides;  // fixed + swept "field=value", for `run --set`
+  // Of the parsed scenario (for the report); forecaster is its type, "motron (last seen)" for
+  // Motron with forecaster.occluded_input: last-seen.
+  std::string forecaster, safety, task;
   unsigned long long seed = 0;
 };
 

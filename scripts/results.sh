@@ -73,6 +73,17 @@ fi
     echo "Joint errors are geodesic; MAE-L2 is over all joints, the occluded ones included."
     echo
     bash scripts/occlusion_validation.sh "$OUT/occlusion_validation" motron_sim_bandai=models/motron_sim_bandai.ckpt
+    echo
+    echo "## The simulator model in the closed loop: occluded joints as the identity or as the last value seen"
+    echo
+    echo "\`scenarios/examples/study_occluded_input.yaml\` (90 runs): five held-out validation clips replayed in"
+    echo "the scene, random joint dropout (each joint hidden in stretches of 40 ms to 2 s, a long-run fraction of 0, 25 and 50 %),"
+    echo "Motron queried at every control step; the robot parked away, the safety layer off. Means over runs"
+    echo "of each run's mean over its unpadded queries (\`python3 scripts/occluded_input_table.py DIR\`)."
+    echo
+    rm -rf "$OUT/occluded_input"
+    ./build/motron-sim study scenarios/examples/study_occluded_input.yaml --out "$OUT/occluded_input" --jobs 2 > "$OUT/occluded_input.log" 2>&1
+    python3 scripts/occluded_input_table.py "$OUT/occluded_input"
   fi
 } >> docs/RESULTS.md
 echo "wrote docs/RESULTS.md"

@@ -395,6 +395,37 @@ TEST(CliEvaluate, OcclusionValidationScriptTabulatesEveryCase) {
   EXPECT_EQ(usage.status, 2) << usage.out;
 }
 
+// scripts/occluded_input_table.py: run means per (rate, forecaster), "-" where a metric is absent,
+// and a clear refusal of a results.csv from another study.
+TEST(CliEvaluate, OccludedInputTableAveragesRuns) {
+  MOTRON_REQUIRE(run_shell("python3 -c pass").status == 0, "python3");
+  const std::string dir = scratch_dir("cli_occluded_input_table");
+  std::ofstream(dir + "/results.csv")
+      << "run,occlusion.0.rate,forecaster.type,forecaster.occluded_input,metric,horizon_ms,"
+         "joint_group,value\n"
+         "a,0.5,motron,last-seen,simulated_s,,run,6\n"
+         "a,0.5,motron,last-seen,mae_l2,400,all,1\n"
+         "b,0.5,motron,last-seen,simulated_s,,run,6\n"
+         "b,0.5,motron,last-seen,mae_l2,400,all,3\n"
+         "b,0.5,motron,last-seen,joint_angle_error_rad,1000,occluded,0.25\n"
+         "c,0.5,zero-velocity,last-seen,simulated_s,,run,6\n"
+         "c,0.5,zero-velocity,last-seen,mae_l2,400,all,1.5\n";
+  const std::string script = source_path("scripts/occluded_input_table.py");
+  const CliRun r = run_shell("python3 " + script + " " + dir);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| 0.5 | motron (last-seen) | 2 | 2.000 / - | - / - | - / - | - / 0.250 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| 0.5 | zero-velocity | 1 | 1.500 / - |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 0.5 | motron (identity) | 0 | - / - |"), std::string::npos) << r.out;
+  std::filesystem::create_directories(dir + "/other");
+  std::ofstream(dir + "/other/results.csv") << "run,metric,value\nx,y,1\n";
+  const CliRun bad = run_shell("python3 " + script + " " + dir + "/other");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("not the results of study_occluded_input.yaml"), std::string::npos)
+      << bad.out;
+}
+
 // numpy's legacy RandomState(seed).randint(low, high) (spec 8 and 12.6), written out here
 // independently of motron/eval/windows.h.
 struct LegacyRandint {

@@ -3,7 +3,7 @@
 
 Usage (what scripts/results.sh runs):
   make_results.py --h36m-256 DIR --h36m-8 DIR [--sign-old DIR --sign-new DIR]
-                  [--bandai DIR [--bandai-clips LIST]] [--train-log LOG --curve-csv CSV]
+                  [--bandai DIR [--bandai-clips LIST]] [--train-log LOG... --curve-csv CSV [--batch-size 32]]
                   --out docs/RESULTS.md
 --bandai-clips is a file with the simulator model's validation clips, one path a line (what
 scripts/val_clips.py prints from the config's train.val_data).
@@ -148,19 +148,48 @@ def actions_of(rows):
     return acts + ["average"]
 
 
-def curve(log, out_csv):
-    """(iteration, loss, val, elapsed-free) from the trainer's progress lines."""
-    pts = []
-    pat = re.compile(r"iter (\d+)/\d+\s+loss (\S+)\s+val (\S+)")
-    with open(log) as f:
-        for line in f:
-            m = pat.search(line)
-            if m:
-                pts.append((int(m.group(1)), m.group(2), m.group(3)))
-    with open(out_csv, "w") as f:
-        f.write("iteration,loss,val_loss\n")
-        for it, l, v in pts:
-            f.write(f"{it},{l},{'' if v == '-' else v}\n")
+def curve(logs, out_csv, batch_size):
+    """The training curve from the trainer's progress lines of one run's logs, in order.
+
+    A log that starts at or before an iteration an earlier log reached (a resume from an older
+    checkpoint) replaces the earlier points from there on. Wall time is rebuilt from each line's
+    samples/s, which covers the iterations since the previous line (or since the iteration the
+    log says it resumed at): interval = iterations x batch_size / rate, validation included.
+    """
+    pts = []  # (iteration, loss, val, wall_h)
+    pat = re.compile(r"iter (\d+)/\d+\s+loss (\S+)\s+val (\S+).*?\s(\S+) samples/s")
+    start_pat = re.compile(r"at iteration (\d+)")
+    for log in logs:
+        prev = 0
+        first = True
+        with open(log) as f:
+            for line in f:
+                if first:
+                    m = start_pat.search(line)
+                    if m and "iter " not in line:
+                        prev = int(m.group(1))
+                        continue
+                m = pat.search(line)
+                if not m:
+                    continue
+                it = int(m.group(1))
+                if first:
+                    first = False
+                    pts = [p for p in pts if p[0] <= prev]
+                wall = pts[-1][3] if pts else 0.0
+                try:
+                    rate = float(m.group(4))
+                except ValueError:
+                    rate = float("nan")
+                if rate > 0 and it > prev:
+                    wall += (it - prev) * batch_size / rate / 3600.0
+                pts.append((it, m.group(2), m.group(3), wall))
+                prev = it
+    with open(out_csv + ".tmp", "w") as f:
+        f.write("iteration,loss,val_loss,wall_h\n")
+        for it, l, v, w in pts:
+            f.write(f"{it},{l},{'' if v in ('-', 'nan') else v},{w:.4f}\n")
+    os.replace(out_csv + ".tmp", out_csv)
     return pts
 
 
@@ -172,7 +201,8 @@ def main():
     ap.add_argument("--sign-new")
     ap.add_argument("--bandai")
     ap.add_argument("--bandai-clips")
-    ap.add_argument("--train-log")
+    ap.add_argument("--train-log", nargs="+", help="the training run's logs, oldest first")
+    ap.add_argument("--batch-size", type=int, default=32, help="the run's batch size (for wall time)")
     ap.add_argument("--curve-csv")
     ap.add_argument("--curve-svg", help="the training-curve plot (SVG, drawn by results.sh with gnuplot) to link")
     ap.add_argument("--out", required=True)
@@ -191,6 +221,10 @@ def main():
         md.append(f"| {label} | " + " | ".join(fmt(get(r256, m, 'average', h, 'mae_l2')) for h in HORIZONS) + " |")
     zv = [get(r256, "zero_velocity", "average", h, "mae_l2") for h in HORIZONS]
     wm = [get(r256, "wmean", "average", h, "mae_l2") for h in HORIZONS]
+    if None in zv or None in wm:
+        sys.exit(f"{a.h36m_256}/metrics.csv: no average W-Mean and zero-velocity MAE-L2 at "
+                 f"{', '.join(map(str, HORIZONS))} ms (not `evaluate --checkpoint` output of a "
+                 f"25 Hz, 1 s model)")
     md.append("| W-Mean / zero velocity (S6) | " + " | ".join(f"{x / y:.2f}" for x, y in zip(wm, zv)) + " |")
     md.append("| paper: Motron W-Mean (S5) | " + " | ".join(f"{v:.2f}" for v in PAPER_WMEAN) + " |")
     md.append("| paper: zero velocity (S5) | " + " | ".join(f"{v:.2f}" for v in PAPER_ZV) + " |")
@@ -223,10 +257,12 @@ def main():
                 clips = [line.strip() for line in f if line.strip()]
         md += simulator_section(load(a.bandai), info(a.bandai), clips)
     if a.train_log and a.curve_csv:
-        pts = curve(a.train_log, a.curve_csv)
+        pts = curve(a.train_log, a.curve_csv, a.batch_size)
         md += ["## Training curve", "",
-               f"Loss and validation loss per logged iteration: [{os.path.basename(a.curve_csv)}]"
-               f"({os.path.basename(a.curve_csv)}) ({len(pts)} points)" +
+               f"Loss and validation loss per logged iteration, with the wall time rebuilt from the "
+               f"logged throughput: [{os.path.basename(a.curve_csv)}]"
+               f"({os.path.basename(a.curve_csv)}) ({len(pts)} points, iteration {pts[0][0] if pts else 0} "
+               f"to {pts[-1][0] if pts else 0}, {pts[-1][3] if pts else 0:.1f} h of training)" +
                (f", plotted in [{os.path.basename(a.curve_svg)}]({os.path.basename(a.curve_svg)})." if a.curve_svg else "."), ""]
     with open(a.out + ".tmp", "w") as f:
         f.write("\n".join(md) + "\n")

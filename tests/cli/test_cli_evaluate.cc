@@ -426,6 +426,51 @@ TEST(CliEvaluate, OccludedInputTableAveragesRuns) {
       << bad.out;
 }
 
+// make_results.py's training curve over a run's logs: a resume from an older checkpoint replaces
+// the later points, and wall time adds iterations x batch / samples-per-second per line.
+TEST(CliEvaluate, TrainingCurveJoinsResumedLogsWithWallTime) {
+  MOTRON_REQUIRE(run_shell("python3 -c pass").status == 0, "python3");
+  const std::string dir = scratch_dir("cli_training_curve");
+  std::ofstream(dir + "/a.log")
+      << "train: header\n"
+         "iter 50/300  loss 1.5  val -  T' 3  |g| 1  lr 0.001  16.0 samples/s  left 1m\n"
+         "iter 100/300  loss 1.0  val -2.0  T' 3  |g| 1  lr 0.001  32.0 samples/s  left 1m\n"
+         "iter 150/300  loss 0.5  val -2.0  T' 3  |g| 1  lr 0.001  32.0 samples/s  left 1m\n";
+  std::ofstream(dir + "/b.log")
+      << "train: header\nresumed x/ckpt_000100.bin at iteration 100\n"
+         "iter 150/300  loss 0.25  val -3.0  T' 3  |g| 1  lr 0.001  8.0 samples/s  left 1m\n";
+  std::filesystem::create_directories(dir + "/ev");
+  const std::string header = "method,action,horizon_ms,metric,value,windows\n";
+  std::ofstream(dir + "/ev/metrics.csv") << header;
+  const std::string make_results = "python3 " + source_path("scripts/make_results.py");
+  // Evaluation output without the averages is refused with a message, not a traceback.
+  const CliRun empty =
+      run_shell(make_results + " --h36m-256 " + dir + "/ev --out " + dir + "/E.md");
+  EXPECT_NE(empty.status, 0);
+  EXPECT_NE(empty.out.find("no average W-Mean and zero-velocity MAE-L2"), std::string::npos)
+      << empty.out;
+  EXPECT_EQ(empty.out.find("Traceback"), std::string::npos) << empty.out;
+  {
+    std::ofstream m(dir + "/ev/metrics.csv");
+    m << header;
+    for (int h : {80, 160, 320, 400, 560, 720, 880, 1000})
+      m << "wmean,average," << h << ",mae_l2,0.5,8\nzero_velocity,average," << h
+        << ",mae_l2,1.0,8\n";
+  }
+  const CliRun r =
+      run_shell("python3 " + source_path("scripts/make_results.py") + " --h36m-256 " + dir +
+                "/ev --train-log " + dir + "/a.log " + dir + "/b.log --batch-size 32 --curve-csv " +
+                dir + "/c.csv --out " + dir + "/R.md");
+  ASSERT_EQ(r.status, 0) << r.out;
+  // 50 x 32 / 16 = 100 s, then 50 x 32 / 32 = 50 s; the resumed line adds 50 x 32 / 8 = 200 s.
+  EXPECT_EQ(read_file(dir + "/c.csv"),
+            "iteration,loss,val_loss,wall_h\n50,1.5,,0.0278\n100,1.0,-2.0,0.0417\n"
+            "150,0.25,-3.0,0.0972\n");
+  EXPECT_NE(read_file(dir + "/R.md").find("3 points, iteration 50 to 150, 0.1 h of training"),
+            std::string::npos)
+      << read_file(dir + "/R.md");
+}
+
 // numpy's legacy RandomState(seed).randint(low, high) (spec 8 and 12.6), written out here
 // independently of motron/eval/windows.h.
 struct LegacyRandint {

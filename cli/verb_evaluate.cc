@@ -113,6 +113,13 @@ void run_evaluate(const EvaluateArgs& a) {
   if (a.checkpoint.empty() && !a.baselines_only)
     throw Error("evaluate: --checkpoint is required (or --baselines-only)");
   if (a.samples < 0 || a.samples == 1) throw Error("--samples must be 0 or at least 2");
+  if (!(a.occlusion >= 0 && a.occlusion <= 1)) throw Error("--occlusion must be in [0, 1]");
+  // The convention only matters for occluded joints of a Motron model.
+  const bool occluded_input_used = a.occlusion > 0 && !a.baselines_only && !a.checkpoint.empty();
+  if (a.occluded_input != "identity" && !occluded_input_used)
+    std::fprintf(stderr,
+                 "evaluate: --occluded-input has no effect without --occlusion and a "
+                 "Motron checkpoint\n");
   // The model's rate, history and horizon come from the checkpoint; without one, from options.
   std::unique_ptr<Checkpoint> ckpt;
   double fps = a.fps;
@@ -164,7 +171,6 @@ void run_evaluate(const EvaluateArgs& a) {
   opt.steps = horizon;
   opt.samples = a.samples;
   opt.seed = a.seed;
-  if (!(a.occlusion >= 0 && a.occlusion <= 1)) throw Error("--occlusion must be in [0, 1]");
   opt.occlusion_rate = a.occlusion;
   opt.occlusion_history = history;  // the model's H (or --history): the stretch training draws
   // Its own stream, so that turning occlusion on does not change the sampled futures' seeds.
@@ -206,7 +212,7 @@ void run_evaluate(const EvaluateArgs& a) {
       {"samples", std::to_string(a.samples)},
       {"seed", std::to_string(a.seed)},
       {"occlusion_rate", fmt_number(a.occlusion)},
-      {"occluded_input", a.occluded_input},
+      {"occluded_input", occluded_input_used ? a.occluded_input : "n/a"},
       {"windows", std::to_string(total)},
       {"average", data.average_over_actions ? "mean of per-action means" : "mean over windows"}};
   write_file_atomically(a.out + "/metrics.csv", metric_rows_to_csv(rows));
@@ -240,7 +246,8 @@ void add_evaluate_verb(CLI::App& app) {
   cmd->add_option("--occlusion", a->occlusion,
                   "Occlude the history as node dropout does in training: per window the last k "
                   "~ U{1..H} frames, each dynamic joint with this probability (Motron sees the "
-                  "identity, the baselines the last value seen; --seed seeds the draws)")
+                  "identity, or the last value seen with --occluded-input last-seen; the "
+                  "baselines the last value seen; --seed seeds the draws)")
       ->capture_default_str();
   cmd->add_option("--occluded-input", a->occluded_input,
                   "How Motron takes an occluded joint under --occlusion: identity (as node dropout "

@@ -42,7 +42,9 @@ def main():
         ("NLL", "nll", "all"),
     ]
     rates = sorted({k[0] for k in cells}, key=float)
-    forecasters = ["motron (identity)", "motron (last-seen)", "zero-velocity"]
+    order = ["motron (identity)", "motron (last-seen)", "zero-velocity"]
+    present = {k[1] for k in cells}
+    forecasters = order + sorted(present - set(order))
     runs = collections.Counter((r["occlusion.0.rate"], r["forecaster.type"], r["forecaster.occluded_input"])
                                for r in rows if r["metric"] == "simulated_s")
     print("| occlusion rate | forecaster | runs | " +

@@ -46,7 +46,7 @@ for spec in "$@"; do
   ckpt="${spec#*=}"
   for rate in $RATES; do
     inputs="identity last-seen"
-    [ "$rate" = 0 ] && inputs=identity
+    awk -v r="$rate" 'BEGIN {exit !(r + 0 == 0)}' && inputs=identity
     for input in $inputs; do
       d="$OUT/${label}_r${rate}_${input}"
       $B evaluate --checkpoint "$ckpt" --data "$OUT/val" --protocol stride:5 --seed "$SEED" \

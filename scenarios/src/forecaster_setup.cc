@@ -65,7 +65,10 @@ ScenarioForecaster make_scenario_forecaster(const Scenario& s, const Clip& clip,
           model_from_checkpoint(ck, spec.checkpoint), ck.skeleton, out.history, ck.model.horizon);
       motron->set_occluded_input(spec.occluded_input);
       out.forecaster = std::move(motron);
-      out.label = "Motron (" + ck.skeleton.name + ")";
+      out.label = "Motron (" + ck.skeleton.name +
+                  (spec.occluded_input == OccludedInput::kHoldLastVisible
+                       ? ", occluded joints as last seen)"
+                       : ")");
       break;
     }
     case ForecasterKind::kZeroVelocity:

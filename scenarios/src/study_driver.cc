@@ -247,20 +247,21 @@ void prepare_study_dir(const Study& study, const std::string& dir) {
 std::string remove_stale_study(const Study& study, const std::string& dir) {
   const std::string plan = (fs::path(dir) / "plan.yaml").string();
   if (!fs::exists(plan)) return "";
-  std::string why;
-  try {
-    const Study old = parse_study_plan(read_text(plan), plan);
-    if (!same_plan(old, study))
-      why =
-          "it held another study (" + old.name + ", " + std::to_string(old.runs.size()) + " runs)";
-    else
-      why = input_difference(old, study);
-  } catch (const Error& e) {
-    why = e.what();
-  }
+  // Only a plan of the same study name is replaced: a folder that holds another study (a
+  // user's --out pointing at their own study) or no readable plan is refused, not emptied.
+  const Study old = parse_study_plan(read_text(plan), plan);
+  if (old.name != study.name)
+    throw Error(dir + " holds another study (" + old.name + ", " + std::to_string(old.runs.size()) +
+                " runs; see its plan.yaml): use another --out folder, or delete it");
+  const std::string why = same_plan(old, study)
+                              ? input_difference(old, study)
+                              : "its plan (" + std::to_string(old.runs.size()) +
+                                    " runs) is from another version of the study file";
   if (why.empty()) return "";
+  // plan.yaml goes last: if removing the runs fails halfway, the plan still refuses the folder,
+  // so old run results are never counted as finished runs of the new study.
   for (const char* name :
-       {"plan.yaml", "runs", "runs.csv", "results.csv", "report.html", "report"}) {
+       {"runs", "runs.csv", "results.csv", "report.html", "report", "plan.yaml"}) {
     std::error_code ec;
     fs::remove_all(fs::path(dir) / name, ec);
     if (ec) throw Error(dir + ": cannot remove the previous study's " + name + ": " + ec.message());

@@ -139,6 +139,37 @@ TEST(CliEvaluate, OcclusionDelaysTheBaselinesLastSeenPose) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/metrics.csv"));
 }
 
+// --occluded-input reaches Motron: under full occlusion the identity and the last value seen
+// give different forecasts of the occluded joints (and both a predicted std); without
+// occlusion the setting changes nothing and is recorded as n/a.
+TEST(CliEvaluate, OccludedInputChangesWhatMotronSees) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = scratch_dir("cli_evaluate_occluded_input");
+  write_walk_clip(dir);
+  write_tiny_position_model(dir + "/p.ckpt", 5, 3);
+  const std::string base =
+      "evaluate --checkpoint " + dir + "/p.ckpt --data " + dir + " --protocol stride:10 --seed 2 ";
+  auto run = [&](const std::string& opts, const std::string& out) {
+    const CliRun r = run_cli(base + opts + " --out " + dir + "/" + out);
+    EXPECT_EQ(r.status, 0) << r.out;
+    return read_file(dir + "/" + out + "/metrics.csv");
+  };
+  const std::string id = run("--occlusion 1 --occluded-input identity", "id");
+  const std::string seen = run("--occlusion 1 --occluded-input last-seen", "seen");
+  const std::string key = "wmean,average,200,angle_error_rad_occluded,";
+  ASSERT_GT(csv_value(id, key), -1e8) << id;
+  ASSERT_GT(csv_value(seen, key), -1e8) << seen;
+  EXPECT_GT(std::abs(csv_value(id, key) - csv_value(seen, key)), 1e-6);
+  EXPECT_GT(csv_value(id, "motron,average,200,rotation_std_rad_occluded,"), 0);
+  // Zero velocity holds the last value seen either way.
+  EXPECT_EQ(csv_value(id, "zero_velocity,average,200,angle_error_rad_occluded,"),
+            csv_value(seen, "zero_velocity,average,200,angle_error_rad_occluded,"));
+  EXPECT_EQ(run("--occluded-input identity", "clean_id"),
+            run("--occluded-input last-seen", "clean_seen"));
+  EXPECT_NE(read_file(dir + "/clean_seen/metrics.json").find("\"occluded_input\": \"n/a\""),
+            std::string::npos);
+}
+
 TEST(CliEvaluate, MalformedCsvNamesFileAndLine) {
   MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_evaluate_bad_csv");

@@ -144,15 +144,20 @@ TEST(Study, LastSeenMotronIsLabelledApart) {
   EXPECT_EQ(back.runs[1].forecaster, "motron (last seen)");
 }
 
-// The demo's folder: a previous study's files go when the plan or an input differs, and only
-// those; a matching folder is left alone (so an interrupted demo continues).
+// The demo's folder: a previous version of the same study goes when its plan or an input
+// differs, and only its files; a matching folder is left alone (so an interrupted demo
+// continues); a folder of another study, or with a plan that does not parse, is refused with
+// nothing removed.
 TEST(Study, RemoveStaleStudyTakesOnlyTheStudysFiles) {
   const Study a = load_study(write_study("stale_a",
-                                         "name: a\nbase: base.yaml\n"
+                                         "name: demo\nbase: base.yaml\n"
                                          "grid:\n  seed: [1, 2]\n"));
   const Study b = load_study(write_study("stale_b",
-                                         "name: b\nbase: base.yaml\n"
+                                         "name: demo\nbase: base.yaml\n"
                                          "grid:\n  seed: [1, 2, 3]\n"));
+  const Study other = load_study(write_study("stale_other",
+                                             "name: mine\nbase: base.yaml\n"
+                                             "grid:\n  seed: [1, 2]\n"));
   const std::string dir = test::scratch_dir("study_stale_folder");
   auto populate = [&](const Study& st) {
     fs::create_directories(dir + "/runs/r0000-1");
@@ -163,15 +168,31 @@ TEST(Study, RemoveStaleStudyTakesOnlyTheStudysFiles) {
     fs::create_directories(dir + "/report");
     std::ofstream(dir + "/keep.mp4") << "not the study's";
   };
+  const std::vector<std::string> study_files = {"/plan.yaml",   "/runs",        "/runs.csv",
+                                                "/results.csv", "/report.html", "/report"};
   populate(a);
   EXPECT_EQ(remove_stale_study(a, dir), "");
+  for (const std::string& f : study_files) EXPECT_TRUE(fs::exists(dir + f)) << f;
+  // Another study's folder (or a user's own study given as the demo's --out) is refused.
+  populate(other);
+  try {
+    remove_stale_study(a, dir);
+    ADD_FAILURE() << "another study's folder was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds another study (mine, 2 runs"), std::string::npos)
+        << e.what();
+  }
+  for (const std::string& f : study_files) EXPECT_TRUE(fs::exists(dir + f)) << f;
+  std::ofstream(dir + "/plan.yaml") << "not: [a plan";
+  EXPECT_THROW(remove_stale_study(a, dir), Error);
   EXPECT_TRUE(fs::exists(dir + "/runs/r0000-1/log.txt"));
-  EXPECT_TRUE(fs::exists(dir + "/plan.yaml"));
+  // Another version of the same study is replaced.
+  populate(a);
   const std::string why = remove_stale_study(b, dir);
-  EXPECT_NE(why.find("another study (a, 2 runs)"), std::string::npos) << why;
-  for (const char* f :
-       {"/plan.yaml", "/runs", "/runs.csv", "/results.csv", "/report.html", "/report"})
-    EXPECT_FALSE(fs::exists(dir + f)) << f;
+  EXPECT_NE(why.find("its plan (2 runs) is from another version of the study file"),
+            std::string::npos)
+      << why;
+  for (const std::string& f : study_files) EXPECT_FALSE(fs::exists(dir + f)) << f;
   EXPECT_TRUE(fs::exists(dir + "/keep.mp4"));
   // The same study with a changed input (the shipped model re-exported): also replaced.
   populate(a);

@@ -43,9 +43,8 @@ struct EvalOptions {
   // Occlusion of every window's history by the training's node-dropout process
   // (history_occlusion.h): rate p per dynamic joint, one stretch of the last k ~ U{1..H} frames
   // per window, H = occlusion_history (0: the longest history of the forecasters); window i
-  // draws from
-  // window_seed(occlusion_seed, i), so all forecasters see the same joints and frames occluded,
-  // each in its own convention (PoseForecaster::occluded_input). 0 = off.
+  // draws from window_seed(occlusion_seed, i), so all forecasters see the same joints and frames
+  // occluded, each in its own convention (PoseForecaster::occluded_input). 0 = off.
   double occlusion_rate = 0;
   int occlusion_history = 0;
   uint64_t occlusion_seed = 0;

@@ -38,10 +38,12 @@ struct StudyOutcome {
 // that none of its input files (clip, checkpoint, ...) has changed since.
 void prepare_study_dir(const Study& study, const std::string& dir);
 
-// For a folder that a program owns (the demo's): if DIR holds a study plan that
-// prepare_study_dir would refuse (another study, or changed inputs such as a new shipped model),
-// removes that study's files (plan.yaml, runs/, runs.csv, results.csv, report.html, report/)
-// and returns why; otherwise returns "" and removes nothing. Other files in DIR are kept.
+// For a folder that a program owns (the demo's): if DIR holds a plan of a study of the same name
+// that prepare_study_dir would refuse (another version of the study file, or changed inputs such
+// as a new shipped model), removes that study's files (runs/, runs.csv, results.csv,
+// report.html, report/, then plan.yaml) and returns why; if the plan matches or there is none,
+// returns "" and removes nothing. Other files in DIR are kept. Throws motron::Error, removing
+// nothing, when DIR holds a study of another name or a plan that does not parse.
 std::string remove_stale_study(const Study& study, const std::string& dir);
 
 // Runs the shard's unfinished runs, then writes runs.csv and results.csv.

@@ -329,10 +329,13 @@ InputFile fingerprint_file(const std::string& path) {
     if (in) std::fclose(in);
     throw Error(path + ": cannot read this input file of the study");
   }
+  f.digest = 0xcbf29ce484222325ull;  // FNV-1a 64 offset basis
+  f.has_digest = true;
   std::vector<unsigned char> buf(size_t(1) << 20);
   size_t n = 0;
   while ((n = std::fread(buf.data(), 1, buf.size(), in)) > 0) {
     f.crc32 = crc32(buf.data(), n, f.crc32);
+    for (size_t i = 0; i < n; ++i) f.digest = (f.digest ^ buf[i]) * 0x100000001b3ull;
     f.size += static_cast<long long>(n);
   }
   const bool bad = std::ferror(in) != 0;
@@ -363,6 +366,23 @@ std::string crc_text(uint32_t c) {
   return b;
 }
 
+std::string digest_text(uint64_t d) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(d));
+  return b;
+}
+
+// The inverse of digest_text: exactly 16 hexadecimal digits.
+uint64_t parse_digest_text(const std::string& text, const std::string& where) {
+  const bool hex = text.size() == 16 && std::all_of(text.begin(), text.end(), [](unsigned char c) {
+                     return std::isxdigit(c) != 0;
+                   });
+  if (!hex)
+    throw Error(where + ": not a study plan (an input's fnv1a64 '" + text +
+                "' is not 16 hexadecimal digits)");
+  return std::stoull(text, nullptr, 16);
+}
+
 // The inverse of crc_text: 1 to 8 hexadecimal digits and nothing else (std::stoul alone took
 // "12ab zz" as 0x12ab).
 uint32_t parse_crc_text(const std::string& text, const std::string& where) {
@@ -389,11 +409,17 @@ std::string input_difference(const Study& recorded, const Study& now) {
              " is an input of the recorded study plan but not of this one: the runs "
              "would not read the same files";
     const InputFile& b = *match;
-    if (a.size == b.size && a.crc32 == b.crc32) continue;
+    // Plans from before the digest compare the plain CRC-32 (blind to our own binary files).
+    const bool digests = a.has_digest && b.has_digest;
+    const bool same = a.size == b.size && (digests ? a.digest == b.digest : a.crc32 == b.crc32);
+    if (same) continue;
+    const auto hash = [&](const InputFile& f) {
+      return digests ? ", FNV-1a " + digest_text(f.digest) : ", CRC-32 " + crc_text(f.crc32);
+    };
     return b.path + " has changed since the study plan recorded it (" + std::to_string(a.size) +
-           " bytes, CRC-32 " + crc_text(a.crc32) + ", modified " + a.mtime + "; now " +
-           std::to_string(b.size) + " bytes, CRC-32 " + crc_text(b.crc32) + ", modified " +
-           b.mtime + "): the folder's runs would mix two versions of it";
+           " bytes" + hash(a) + ", modified " + a.mtime + "; now " + std::to_string(b.size) +
+           " bytes" + hash(b) + ", modified " + b.mtime +
+           "): the folder's runs would mix two versions of it";
   }
   for (const InputFile& b : now.inputs) {
     bool recorded_too = false;
@@ -463,6 +489,7 @@ std::string plan_text(const Study& st, bool with_paths) {
       e << YAML::Key << "size" << YAML::Value << f.size;
       e << YAML::Key << "mtime" << YAML::Value << f.mtime;
       e << YAML::Key << "crc32" << YAML::Value << crc_text(f.crc32);
+      if (f.has_digest) e << YAML::Key << "fnv1a64" << YAML::Value << digest_text(f.digest);
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;
@@ -524,6 +551,10 @@ Study parse_study_plan(const std::string& text, const std::string& where) {
       in.size = f["size"].as<long long>();
       in.mtime = f["mtime"].Scalar();
       in.crc32 = parse_crc_text(f["crc32"].Scalar(), where);
+      if (f["fnv1a64"]) {
+        in.digest = parse_digest_text(f["fnv1a64"].Scalar(), where);
+        in.has_digest = true;
+      }
       st.inputs.push_back(in);
     }
     return st;

@@ -9,6 +9,7 @@
 
 #include "../test_util.h"
 #include "motron/error.h"
+#include "motron/io/binary_io.h"
 #include "motron/scenarios/study.h"
 #include "motron/scenarios/study_driver.h"
 
@@ -198,11 +199,47 @@ TEST(Study, RemoveStaleStudyTakesOnlyTheStudysFiles) {
   populate(a);
   Study a2 = a;
   ASSERT_FALSE(a2.inputs.empty());
-  a2.inputs[0].crc32 ^= 1;
+  a2.inputs[0].digest ^= 1;
   EXPECT_NE(remove_stale_study(a2, dir).find("has changed since"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir + "/plan.yaml"));
   // Nothing there: nothing to do.
   EXPECT_EQ(remove_stale_study(a, dir), "");
+}
+
+// Two different files of the same size that each end with the CRC-32 of what precedes it, as
+// our checkpoints and .mclip files do: their CRC-32 is the same constant (the residue), so only
+// the FNV-1a digest tells a re-exported model from the recorded one.
+TEST(Study, DigestTellsApartFilesThatCarryTheirOwnCrc) {
+  const std::string dir = test::scratch_dir("study_digest");
+  auto write_with_trailer = [&](const std::string& name, const std::string& body) {
+    const uint32_t c = crc32(body.data(), body.size());
+    std::string bytes = body;
+    for (int i = 0; i < 4; ++i) bytes.push_back(char((c >> (8 * i)) & 0xff));
+    std::ofstream(dir + "/" + name, std::ios::binary) << bytes;
+    return dir + "/" + name;
+  };
+  const InputFile a = fingerprint_file(write_with_trailer("a.ckpt", "model weights, version A"));
+  const InputFile b = fingerprint_file(write_with_trailer("b.ckpt", "model weights, version B"));
+  EXPECT_EQ(a.size, b.size);
+  EXPECT_EQ(a.crc32, 0x2144df1cu);  // the residue: the plain CRC cannot tell them apart
+  EXPECT_EQ(b.crc32, 0x2144df1cu);
+  EXPECT_NE(a.digest, b.digest);
+  Study rec, now;
+  rec.inputs = {a};
+  InputFile b_as_a = b;
+  b_as_a.path = a.path;
+  now.inputs = {b_as_a};
+  EXPECT_NE(input_difference(rec, now).find("has changed since"), std::string::npos);
+  // The digest round-trips through plan.yaml; a plan without it falls back to the plain CRC-32.
+  rec.base_path = dir + "/base.yaml";
+  const Study back = parse_study_plan(study_plan_text(rec), "plan.yaml");
+  ASSERT_EQ(back.inputs.size(), 1u);
+  EXPECT_TRUE(back.inputs[0].has_digest);
+  EXPECT_EQ(back.inputs[0].digest, a.digest);
+  Study old = back;
+  old.base_path.clear();
+  old.inputs[0].has_digest = false;
+  EXPECT_EQ(input_difference(old, now), "");  // what older plans could not see
 }
 
 TEST(Study, NoSweepIsOneRun) {

@@ -46,7 +46,13 @@ struct InputFile {
   std::string path;    // absolute
   long long size = 0;  // bytes
   std::string mtime;   // last modification, UTC (informational: copies differ in it)
-  uint32_t crc32 = 0;  // of the contents; with size, what is compared
+  uint32_t crc32 = 0;  // CRC-32 of the contents (what plans before `digest` compared)
+  // 64-bit FNV-1a of the contents; with size, what is compared. A CRC-32 cannot tell our own
+  // binary files apart: a checkpoint or .mclip ends with the CRC-32 of what precedes it, so the
+  // CRC-32 of any such file is the same constant, 0x2144df1c (the CRC's residue), and by the
+  // CRC's linearity no other seed or prefix helps. FNV-1a's multiplications are not linear.
+  uint64_t digest = 0;
+  bool has_digest = false;  // false for inputs read from older plans
 };
 // Reads the whole file; throws motron::Error naming it if it cannot be read.
 InputFile fingerprint_file(const std::string& path);

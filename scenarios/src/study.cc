@@ -372,27 +372,18 @@ std::string digest_text(uint64_t d) {
   return b;
 }
 
-// The inverse of digest_text: exactly 16 hexadecimal digits.
-uint64_t parse_digest_text(const std::string& text, const std::string& where) {
-  const bool hex = text.size() == 16 && std::all_of(text.begin(), text.end(), [](unsigned char c) {
-                     return std::isxdigit(c) != 0;
-                   });
-  if (!hex)
-    throw Error(where + ": not a study plan (an input's fnv1a64 '" + text +
-                "' is not 16 hexadecimal digits)");
-  return std::stoull(text, nullptr, 16);
-}
-
-// The inverse of crc_text: 1 to 8 hexadecimal digits and nothing else (std::stoul alone took
-// "12ab zz" as 0x12ab).
-uint32_t parse_crc_text(const std::string& text, const std::string& where) {
+// The inverse of crc_text and digest_text: a field of `min` to `max` hexadecimal digits and
+// nothing else (std::stoul alone took "12ab zz" as 0x12ab).
+uint64_t parse_hex_field(const std::string& text, const char* field, size_t min, size_t max,
+                         const std::string& where) {
   const bool hex =
-      !text.empty() && text.size() <= 8 &&
+      text.size() >= min && text.size() <= max &&
       std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
   if (!hex)
-    throw Error(where + ": not a study plan (an input's crc32 '" + text +
-                "' is not 1 to 8 hexadecimal digits)");
-  return static_cast<uint32_t>(std::stoul(text, nullptr, 16));
+    throw Error(where + ": not a study plan (an input's " + field + " '" + text + "' is not " +
+                (min == max ? std::to_string(max) : "1 to " + std::to_string(max)) +
+                " hexadecimal digits)");
+  return std::stoull(text, nullptr, 16);
 }
 
 }  // namespace
@@ -550,9 +541,9 @@ Study parse_study_plan(const std::string& text, const std::string& where) {
       in.path = f["file"].Scalar();
       in.size = f["size"].as<long long>();
       in.mtime = f["mtime"].Scalar();
-      in.crc32 = parse_crc_text(f["crc32"].Scalar(), where);
+      in.crc32 = static_cast<uint32_t>(parse_hex_field(f["crc32"].Scalar(), "crc32", 1, 8, where));
       if (f["fnv1a64"]) {
-        in.digest = parse_digest_text(f["fnv1a64"].Scalar(), where);
+        in.digest = parse_hex_field(f["fnv1a64"].Scalar(), "fnv1a64", 16, 16, where);
         in.has_digest = true;
       }
       st.inputs.push_back(in);

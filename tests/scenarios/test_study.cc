@@ -236,6 +236,11 @@ TEST(Study, DigestTellsApartFilesThatCarryTheirOwnCrc) {
   ASSERT_EQ(back.inputs.size(), 1u);
   EXPECT_TRUE(back.inputs[0].has_digest);
   EXPECT_EQ(back.inputs[0].digest, a.digest);
+  std::string bad = study_plan_text(rec);
+  const size_t at = bad.find("fnv1a64: ");
+  ASSERT_NE(at, std::string::npos) << bad;
+  bad.erase(at + 9, 1);  // 15 digits
+  EXPECT_THROW(parse_study_plan(bad, "plan.yaml"), Error);
   Study old = back;
   old.base_path.clear();
   old.inputs[0].has_digest = false;

@@ -6,6 +6,7 @@ add_library(motron_forecasting
   src/atomic_file.cc
   src/io/binary_io.cc
   src/clip_ops.cc
+  src/clip_sequence.cc
   src/clip_io.cc
   src/visibility_mask.cc
 )

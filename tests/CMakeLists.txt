@@ -22,6 +22,7 @@ motron_add_test(test_forecasting_core
 
 motron_add_test(test_clip_ops_io
   SOURCES forecasting/test_clip_ops.cc forecasting/test_clip_io.cc
+    forecasting/test_clip_sequence.cc
   LIBS motron_forecasting)
 
 # Atomic file writers, whole-file and streaming (the video writer's).

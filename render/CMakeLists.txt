@@ -13,6 +13,7 @@ add_library(motron_render
   src/forecast_frame.cc
   src/humanoid_binding.cc
   src/renderer.cc
+  src/interaction_camera.cc
   src/forecast_adapter.cc
 )
 target_include_directories(motron_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,6 +1,7 @@
 #include "motron/render/renderer.h"
 
 #include <GL/gl.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +29,8 @@ CameraSpec parse_camera(const std::string& text) {
     c.kind = CameraSpec::Kind::kFixed;
   } else if (text == "track" || text == "tracking") {
     c.kind = CameraSpec::Kind::kTracking;
+  } else if (text == "interaction") {
+    c.kind = CameraSpec::Kind::kInteraction;
   } else if (text.empty()) {
     throw Error("empty camera name");
   } else {
@@ -51,6 +54,10 @@ ForecastRenderer::ForecastRenderer(const mjModel* model, const HumanoidBinding& 
   }
   opts_.max_opacity = std::clamp(opts_.max_opacity, 0.0, 0.95);
   model_ = mj_copyModel(nullptr, model);
+  // The interaction framing needs the view's real angles: the free camera's fovy is the model's.
+  opts_.camera.framing.fovy_deg = model_->vis.global.fovy;
+  opts_.camera.framing.aspect = double(opts_.width) / opts_.height;
+  smoother_ = InteractionSmoother(opts_.camera.framing.smoothing_s);
   // The off-screen buffer's size and the tessellation are read from the model by
   // mjr_makeContext, so the private copy is adjusted before the context is made.
   mjVisual& vis = model_->vis;
@@ -115,7 +122,7 @@ Image ForecastRenderer::render(mjData* state, const ForecastFrame* forecast) {
   return img;
 }
 
-void ForecastRenderer::setup_camera(const mjData* state) {
+void ForecastRenderer::setup_camera(const mjData* state, const ForecastFrame* forecast) {
   const CameraSpec& c = opts_.camera;
   switch (c.kind) {
     case CameraSpec::Kind::kFixed:
@@ -132,6 +139,9 @@ void ForecastRenderer::setup_camera(const mjData* state) {
       cam_.lookat[2] = c.lookat[2];
       break;
     }
+    case CameraSpec::Kind::kInteraction:
+      place_interaction_camera(state, forecast);
+      break;
     case CameraSpec::Kind::kNamed: {
       const int id = mj_name2id(model_, mjOBJ_CAMERA, c.name.c_str());
       if (id < 0) {
@@ -147,9 +157,54 @@ void ForecastRenderer::setup_camera(const mjData* state) {
       return;
     }
   }
-  cam_.distance = c.distance;
+  if (c.kind != CameraSpec::Kind::kInteraction) cam_.distance = c.distance;
   cam_.azimuth = c.azimuth;
   cam_.elevation = c.elevation;
+}
+
+void ForecastRenderer::place_interaction_camera(const mjData* state,
+                                                const ForecastFrame* forecast) {
+  const CameraSpec& c = opts_.camera;
+  auto point = [](const mjtNum* p) { return Vec3d(p[0], p[1], p[2]); };
+  std::vector<Vec3d> points = {point(state->xpos + 3 * binding_.root_body())};
+  for (int b : c.frame_bodies)
+    if (b >= 0 && b < model_->nbody) points.push_back(point(state->xpos + 3 * b));
+  for (int s : c.frame_sites)
+    if (s >= 0 && s < model_->nsite) points.push_back(point(state->site_xpos + 3 * s));
+  // The likeliest ghost of each horizon too: the forecast is what the video is about, and it
+  // runs ahead of the walker.
+  if (forecast)
+    for (const HorizonGhosts& h : forecast->horizons) {
+      const ModeGhost* best = nullptr;
+      for (const ModeGhost& g : h.modes)
+        if (!best || g.probability > best->probability) best = &g;
+      if (best && best->probability > 0) points.push_back(best->pose.root_translation);
+    }
+  interaction_view_ = smoother_.update(
+      interaction_view(points, c.lookat.z(), c.azimuth, c.elevation, c.framing), state->time);
+  cam_.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) cam_.lookat[i] = interaction_view_.lookat[i];
+  cam_.distance = interaction_view_.distance;
+}
+
+bool ForecastRenderer::project(const Vec3d& world, double* px, double* py) const {
+  // The view mjr_render draws: the average of the two eyes (no stereo), its frustum widened
+  // to the image's aspect about frustum_center.
+  mjvGLCamera cam = mjv_averageCamera(scn_.camera, scn_.camera + 1);
+  Vec3d fwd(cam.forward[0], cam.forward[1], cam.forward[2]);
+  Vec3d up(cam.up[0], cam.up[1], cam.up[2]);
+  const Vec3d right = fwd.cross(up);
+  const Vec3d rel = world - Vec3d(cam.pos[0], cam.pos[1], cam.pos[2]);
+  const double z = rel.dot(fwd);
+  if (z <= 1e-9) return false;
+  const double half_h = 0.5 * (cam.frustum_top - cam.frustum_bottom);
+  const double half_w = half_h * opts_.width / opts_.height;
+  const double xn = (rel.dot(right) * cam.frustum_near / z - cam.frustum_center) / half_w;
+  const double yn =
+      (rel.dot(up) * cam.frustum_near / z - 0.5 * (cam.frustum_top + cam.frustum_bottom)) / half_h;
+  *px = 0.5 * (xn + 1) * opts_.width;
+  *py = 0.5 * (1 - yn) * opts_.height;
+  return true;
 }
 
 void ForecastRenderer::ensure_capacity(int extra_geoms) {
@@ -273,6 +328,32 @@ void ForecastRenderer::add_occlusion_markers(const ForecastFrame& f, const mjDat
   }
 }
 
+void ForecastRenderer::add_decorations(const ForecastFrame& f) {
+  auto style = [&](mjvGeom* g, const std::array<float, 4>& rgba) {
+    g->category = mjCAT_DECOR;
+    g->emission = 0.5f;  // reads as its colour in shadow too
+    g->transparent = rgba[3] < 1;
+    g->camdist = head_distance(scn_, g->pos);
+  };
+  for (const Segment& s : f.segments) {
+    if ((s.to - s.from).norm() < 1e-9) continue;  // a connector needs a direction
+    mjvGeom* g = new_geom();
+    if (!g) return;
+    mjv_initGeom(g, mjGEOM_CAPSULE, nullptr, nullptr, nullptr, s.rgba.data());
+    mjv_makeConnector(g, mjGEOM_CAPSULE, s.radius, s.from.x(), s.from.y(), s.from.z(), s.to.x(),
+                      s.to.y(), s.to.z());
+    style(g, s.rgba);
+  }
+  for (const Marker& m : f.markers) {
+    mjvGeom* g = new_geom();
+    if (!g) return;
+    const mjtNum size[3] = {m.radius, m.radius, m.radius};
+    const mjtNum pos[3] = {m.position.x(), m.position.y(), m.position.z()};
+    mjv_initGeom(g, mjGEOM_SPHERE, size, pos, nullptr, m.rgba.data());
+    style(g, m.rgba);
+  }
+}
+
 void ForecastRenderer::add_floor_and_light() {
   if (opts_.add_floor_if_missing && !model_has_floor_) {
     mjvGeom* g = new_geom();
@@ -378,11 +459,12 @@ void ForecastRenderer::render(mjData* state, const ForecastFrame* forecast, Imag
   mj_kinematics(model_, state);
   mj_comPos(model_, state);
   mj_camlight(model_, state);
-  setup_camera(state);
+  setup_camera(state, forecast);
 
   int extra = 16;  // floor, occlusion markers and slack
   if (forecast) {
     extra += int(forecast->occluded_joints.size());
+    extra += int(forecast->markers.size() + forecast->segments.size());
     for (const HorizonGhosts& h : forecast->horizons) {
       extra += int(h.modes.size()) * human_geoms_;
       extra += int(h.samples.size()) * binding_.skeleton().num_joints();
@@ -429,6 +511,7 @@ void ForecastRenderer::render(mjData* state, const ForecastFrame* forecast, Imag
       add_samples(h, &slot, state);
     }
     add_occlusion_markers(*forecast, state);
+    add_decorations(*forecast);
   }
 
   const mjrRect viewport = {0, 0, opts_.width, opts_.height};

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -16,6 +17,8 @@
 
 #include "motron/atomic_file.h"
 #include "motron/error.h"
+#include "motron/scenarios/runner.h"
+#include "motron/scenarios/scenario_yaml.h"
 #include "motron/scenarios/study.h"
 #include "report_internal.h"
 
@@ -89,6 +92,9 @@ std::vector<Row> read_results(const Study& st, const std::string& dir) {
 // forecaster and safety rule of its scenario.
 struct RunInfo {
   std::string occlusion = "-", clip = "-", forecaster, safety;
+  // In words: the occlusion level ("30 % joint dropout", "" when none is swept) and the cell
+  // (the forecaster under the forecast rule, else the rule: "ISO 13855 rule").
+  std::string level, cell;
 };
 
 int field_index(const Study& st, const std::string& field) {
@@ -97,8 +103,35 @@ int field_index(const Study& st, const std::string& field) {
   return -1;
 }
 
+// The type of the occlusion model that report.occlusion (occlusion.N.FIELD) belongs to, from the
+// first run's scenario; "" when it cannot be read (a plan from another machine) or is not one.
+std::string occlusion_type(const Study& st) {
+  const std::string& f = st.report.occlusion;
+  if (f.rfind("occlusion.", 0) != 0 || st.runs.empty()) return "";
+  try {
+    const Scenario s = load_scenario(st.base_path, st.runs.front().overrides);
+    const size_t n = size_t(std::atoi(f.c_str() + 10));
+    return n < s.occlusion.size() ? s.occlusion[n].type : "";
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+// Two cells named alike (two forecasters under the ISO rule) get their forecaster added.
+void disambiguate_cells(std::vector<RunInfo>* infos) {
+  std::map<std::string, std::string> first_forecaster;
+  std::map<std::string, bool> ambiguous;
+  for (const RunInfo& i : *infos) {
+    auto it = first_forecaster.emplace(i.cell, i.forecaster).first;
+    if (it->second != i.forecaster) ambiguous[i.cell] = true;
+  }
+  for (RunInfo& i : *infos)
+    if (ambiguous[i.cell]) i.cell += " (" + forecaster_words(i.forecaster) + ")";
+}
+
 std::vector<RunInfo> run_infos(const Study& st) {
   const int occ = field_index(st, st.report.occlusion), clip = field_index(st, st.report.clip);
+  const std::string type = occlusion_type(st);
   std::vector<RunInfo> out;
   for (const StudyRun& r : st.runs) {
     RunInfo i;
@@ -106,18 +139,34 @@ std::vector<RunInfo> run_infos(const Study& st) {
     if (clip >= 0) i.clip = r.values[size_t(clip)];
     i.forecaster = r.forecaster;
     i.safety = r.safety;
+    i.level = level_words(st.report.occlusion, type, i.occlusion);
+    i.cell = cell_words(i.forecaster, i.safety);
     out.push_back(i);
   }
+  disambiguate_cells(&out);
   return out;
+}
+
+// The occlusion level as an axis label ("joint dropout rate (%)").
+std::string occlusion_axis(const Study& st) {
+  if (st.report.occlusion.empty()) return "occlusion level";
+  return field_words(st.report.occlusion, occlusion_type(st));
 }
 
 // Values collected per (series, x) in first-seen order of both.
 class Grouping {
  public:
-  void add(const std::string& series, double x, const std::string& xlabel, double v) {
+  // `series` is the legend in words, `key` its name in the CSV table, `facet` the facet it
+  // belongs to (split_plot).
+  void add(const std::string& series, double x, const std::string& xlabel, double v,
+           const std::string& key = "", const std::string& facet = "") {
+    const std::string id = key.empty() ? series : key;
     size_t s = 0;
-    while (s < series_.size() && series_[s].first != series) ++s;
-    if (s == series_.size()) series_.push_back({series, {}});
+    while (s < series_.size() && series_[s].first != id) ++s;
+    if (s == series_.size()) {
+      series_.push_back({id, {}});
+      names_.push_back({series, facet});
+    }
     auto& pts = series_[s].second;
     size_t p = 0;
     while (p < pts.size() && pts[p].xlabel != xlabel) ++p;
@@ -127,9 +176,12 @@ class Grouping {
 
   std::vector<Series> series(bool sort_x) const {
     std::vector<Series> out;
-    for (const auto& [label, pts] : series_) {
+    for (size_t k = 0; k < series_.size(); ++k) {
+      const auto& [key, pts] = series_[k];
       Series s;
-      s.label = label;
+      s.label = names_[k].first;
+      s.key = key == s.label ? "" : key;
+      s.facet = names_[k].second;
       bool any = false;
       for (const auto& p : pts) {
         Point pt;
@@ -154,10 +206,11 @@ class Grouping {
     std::vector<double> values;
   };
   std::vector<std::pair<std::string, std::vector<Pts>>> series_;
+  std::vector<std::pair<std::string, std::string>> names_;  // per series: label, facet
 };
 
-// Legends in words: "occlusion 0.3" for the usual occlusion fields, the field name otherwise.
-std::string occ_label(const Study& st, const std::string& level) {
+// The CSV tables' series names, as before the page was worded: scripts read them.
+std::string occ_key(const Study& st, const std::string& level) {
   if (st.report.occlusion.empty()) return "";
   const std::string& f = st.report.occlusion;
   if (f.rfind("occlusion.", 0) == 0 && f.size() > 5 && f.compare(f.size() - 5, 5, ".rate") == 0)
@@ -165,33 +218,22 @@ std::string occ_label(const Study& st, const std::string& level) {
   return ", " + f + "=" + level;
 }
 
-// Axis labels in words with units for the metrics the report plots.
-std::string metric_label(const std::string& metric) {
-  static const std::map<std::string, std::string> words = {
-      {"min_distance_m", "minimum human-robot distance (m)"},
-      {"protective_stops", "protective stops per run"},
-      {"task_time_s", "task time of the successful runs (s)"},
-      {"task_success", "share of runs that completed the task"},
-      {"predicted_rotation_std_rad", "predicted rotation std (rad)"}};
-  const auto it = words.find(metric);
-  return it == words.end() ? metric : it->second;
-}
-
 PlotSpec against_horizon(const Study& st, const std::vector<Row>& rows,
                          const std::vector<RunInfo>& info, const std::string& metric,
-                         const std::string& group, const std::string& ylabel) {
+                         const std::string& group, const std::string& title) {
   Grouping g;
   for (const Row& r : rows)
     if (r.metric == metric && r.group == group && r.horizon >= 0) {
       const RunInfo& i = info[size_t(r.run)];
-      g.add(i.forecaster + occ_label(st, i.occlusion), r.horizon, std::to_string(r.horizon),
-            r.value);
+      g.add(forecaster_words(i.forecaster), r.horizon, std::to_string(r.horizon), r.value,
+            i.forecaster + occ_key(st, i.occlusion), i.level);
     }
   PlotSpec p;
   p.name = metric + "_vs_horizon";
-  p.title = metric + " (" + group + " joints) against horizon, per forecaster and occlusion level";
+  p.title = title;
   p.xlabel = "forecast horizon (ms)";
-  p.ylabel = ylabel;
+  p.ylabel = metric_words(metric);
+  p.series_title = "forecaster";
   p.series = g.series(true);
   return p;
 }
@@ -211,34 +253,42 @@ PlotSpec uncertainty_plot(const Study& st, const std::vector<Row>& rows,
   for (const Row& r : rows)
     if (r.metric == metric && r.horizon == h && (r.group == "occluded" || r.group == "visible")) {
       const RunInfo& i = info[size_t(r.run)];
-      g.add(i.forecaster + ", " + r.group + " joints", 0, i.occlusion, r.value);
+      const bool rate =
+          st.report.occlusion.size() > 5 &&
+          st.report.occlusion.compare(st.report.occlusion.size() - 5, 5, ".rate") == 0;
+      g.add(forecaster_words(i.forecaster) + ", " + r.group + " joints", 0,
+            rate ? percent_text(i.occlusion) : i.occlusion, r.value,
+            i.forecaster + ", " + r.group + " joints");
     }
   PlotSpec p;
   p.name = "uncertainty_occluded_vs_visible";
-  p.title =
-      "predicted rotation std at " + std::to_string(h) + " ms: occluded against visible joints";
-  p.xlabel = st.report.occlusion.empty() ? "occlusion level"
-                                         : "occlusion level (" + st.report.occlusion + ")";
-  p.ylabel = metric_label(metric);
+  p.title = "Forecast spread " + std::to_string(h) +
+            " ms ahead: occluded against visible joints, per occlusion level";
+  p.xlabel = occlusion_axis(st);
+  p.ylabel = metric_words(metric);
+  p.series_title = "forecaster, joints";
   p.categorical_x = true;
   p.series = g.series(false);
   return p;
 }
 
-PlotSpec safety_plot(const std::vector<Row>& rows, const std::vector<RunInfo>& info,
-                     const std::string& metric, const std::string& group,
-                     const std::string& title) {
+// One bar group per cell (forecaster under the forecast rule, or the rule), one bar per
+// occlusion level: the cells are what a reader compares, the levels what degrades them.
+PlotSpec safety_plot(const Study& st, const std::vector<Row>& rows,
+                     const std::vector<RunInfo>& info, const std::string& metric,
+                     const std::string& group, const std::string& title) {
   Grouping g;
   for (const Row& r : rows)
     if (r.metric == metric && r.group == group) {
       const RunInfo& i = info[size_t(r.run)];
-      g.add("safety " + i.safety, 0, i.forecaster, r.value);
+      g.add(i.level.empty() ? "all runs" : i.level, 0, i.cell, r.value, "occlusion " + i.occlusion);
     }
   PlotSpec p;
   p.name = metric + "_per_forecaster";
   p.title = title;
-  p.xlabel = "forecaster";
-  p.ylabel = metric_label(metric);
+  p.xlabel = "forecaster (under the forecast rule) or safety rule";
+  p.ylabel = metric_words(metric);
+  p.series_title = st.report.occlusion.empty() ? "runs" : "occlusion level";
   p.bars = true;
   p.series = g.series(false);
   return p;
@@ -268,8 +318,8 @@ std::vector<ParetoPoint> pareto_points(const Study& st, const std::vector<Row>& 
     const int run = entry.first;
     const std::map<std::string, double>& m = entry.second;
     const RunInfo& i = info[size_t(run)];
-    std::string series = i.forecaster + ", " + i.safety;
-    if (i.occlusion != "-") series += ", occlusion " + i.occlusion;
+    std::string series = i.cell;
+    if (!i.level.empty()) series += ", " + i.level;
     const std::string value = st.runs[size_t(run)].values[size_t(field)];
     size_t k = 0;
     while (k < out.size() && !(out[k].series == series && out[k].value == value)) ++k;
@@ -297,8 +347,9 @@ PlotSpec pareto_plot(const Study& st, const std::vector<ParetoPoint>& pts) {
     for (double t : p.times) g.add(p.series, double(p.contact) / p.n, p.value, t);
   PlotSpec plot;
   plot.name = "pareto";
-  plot.title = "task time against the share of runs with a contact, one point per " +
-               st.report.pareto + " value";
+  plot.title = "Task time against the share of runs with a contact, one point per " +
+               field_words(st.report.pareto) + " setting";
+  plot.series_title = "forecaster or rule";
   plot.xlabel = "share of runs with a robot- or human-caused contact";
   plot.ylabel = "task time of the successful runs (s)";
   plot.series = g.series(true);
@@ -325,8 +376,8 @@ std::string pareto_best_html(const Study& st, const std::vector<ParetoPoint>& pt
        "rule, the value of <code>"
     << html_escape(st.report.pareto)
     << "</code> with the shortest task time among those none of whose runs had a robot-caused "
-       "contact.</p>\n<table><tr><th>forecaster, rule</th><th>"
-    << html_escape(st.report.pareto)
+       "contact.</p>\n<table><tr><th>forecaster or rule</th><th>"
+    << html_escape(field_words(st.report.pareto))
     << "</th><th>runs</th><th>success</th><th>task time (s)</th><th>runs with any "
        "contact</th></tr>\n";
   for (const std::string& s : order) {
@@ -347,22 +398,23 @@ std::string pareto_best_html(const Study& st, const std::vector<ParetoPoint>& pt
 std::vector<PlotSpec> all_plots(const Study& st, const std::vector<Row>& rows) {
   const std::vector<RunInfo> info = run_infos(st);
   std::vector<PlotSpec> plots;
-  plots.push_back(against_horizon(st, rows, info, "mae_l2", "all", "mae_l2 (Euler-angle L2, rad)"));
+  plots.push_back(against_horizon(st, rows, info, "mae_l2", "all",
+                                  "Forecast error (Euler angles) against horizon"));
   plots.push_back(against_horizon(st, rows, info, "joint_angle_error_rad", "all",
-                                  "joint_angle_error_rad (geodesic, rad)"));
+                                  "Forecast error (joint angles) against horizon"));
   plots.push_back(uncertainty_plot(st, rows, info));
-  PlotSpec nll = against_horizon(st, rows, info, "nll", "all", "nll (nats)");
+  PlotSpec nll = against_horizon(st, rows, info, "nll", "all",
+                                 "Negative log-likelihood of the true future against horizon");
   nll.name = "nll_per_occlusion";
-  nll.title = "NLL of the true future against horizon, per occlusion level";
   plots.push_back(nll);
-  plots.push_back(safety_plot(rows, info, "min_distance_m", "body",
-                              "minimum human-robot distance per forecaster and safety rule"));
-  plots.push_back(safety_plot(rows, info, "protective_stops", "robot",
-                              "protective stops per forecaster and safety rule"));
-  plots.push_back(safety_plot(rows, info, "task_time_s", "task",
-                              "task time (successful runs) per forecaster and safety rule"));
-  plots.push_back(safety_plot(rows, info, "task_success", "task",
-                              "task success rate per forecaster and safety rule"));
+  plots.push_back(
+      safety_plot(st, rows, info, "min_distance_m", "body", "Minimum human-robot distance"));
+  plots.push_back(
+      safety_plot(st, rows, info, "protective_stops", "robot", "Protective stops per run"));
+  plots.push_back(safety_plot(st, rows, info, "task_time_s", "task",
+                              "Task time of the runs that completed the task"));
+  plots.push_back(
+      safety_plot(st, rows, info, "task_success", "task", "Share of runs that completed the task"));
   if (!st.report.pareto.empty()) plots.push_back(pareto_plot(st, pareto_points(st, rows)));
   return plots;
 }
@@ -384,32 +436,35 @@ int representative_run(const Study& st, const std::string& dir) {
   return -1;
 }
 
-std::string self_exe() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("/proc/self/exe") : p.string();
-}
-
-// `motron-sim run BASE --render` of the run into DIR/report/representative; false on failure.
-bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
-                const std::string& exe, std::ostream* log) {
-  std::vector<std::string> args = {exe, "run", st.base_path, "--out", out_dir, "--render"};
-  for (const std::string& o : r.overrides) {
-    args.push_back("--set");
-    args.push_back(o);
-  }
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
+// The run rendered into DIR/report/representative with the interaction camera (both the person
+// and the robot in view, as close as they allow); false on failure. The run is made in a forked
+// child, not by `motron-sim run --set render.camera=...`: the scenario file's render.camera
+// accepts fixed and tracking only, and the child can set the parsed scenario's field directly.
+// The child dies with the report (PR_SET_PDEATHSIG), like the study's workers, and writes its
+// output to log.txt there.
+bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir, std::ostream* log) {
   fs::create_directories(out_dir);
   const std::string log_path = out_dir + "/log.txt";
   const pid_t pid = fork();
   if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);  // dies with the report, like the study's workers
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
     FILE* f = std::freopen(log_path.c_str(), "w", stdout);
     if (f) dup2(fileno(stdout), 2);
-    execv(argv[0], argv.data());
-    _exit(127);
+    int code = 0;
+    try {
+      Scenario s = load_scenario(st.base_path, r.overrides);
+      s.render.camera = "interaction";
+      RunOptions ro;
+      ro.out_dir = out_dir;
+      ro.render = true;
+      ro.run_id = r.id;
+      run_scenario(s, ro);
+    } catch (const std::exception& e) {
+      std::fprintf(stdout, "motron-sim: error: %s\n", e.what());
+      code = 2;
+    }
+    std::fflush(stdout);
+    _exit(code);  // no atexit handlers or static destructors of the parent's state
   }
   if (pid < 0) return false;
   int status = 0;
@@ -419,10 +474,17 @@ bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
   return ok;
 }
 
-std::string run_values_text(const Study& st, const StudyRun& r) {
+// The run's swept values in words: "joint dropout rate (%): 30, clip: dataset-2_walk...".
+std::string run_values_text(const Study& st, const StudyRun& r, const std::string& occ_type) {
   std::string s;
-  for (size_t k = 0; k < st.fields.size(); ++k)
-    s += (s.empty() ? "" : ", ") + st.fields[k] + "=" + r.values[k];
+  for (size_t k = 0; k < st.fields.size(); ++k) {
+    const std::string& f = st.fields[k];
+    std::string v = r.values[k];
+    if (f == st.report.occlusion && f.size() > 5 && f.compare(f.size() - 5, 5, ".rate") == 0)
+      v = percent_text(v);
+    if (f.find("clip") != std::string::npos) v = fs::path(v).filename().string();
+    s += (s.empty() ? "" : ", ") + field_words(f, occ_type) + ": " + v;
+  }
   return s;
 }
 
@@ -439,17 +501,19 @@ std::string video_section(const Study& st, const std::string& dir, const ReportO
     }
   if (vrel.empty() && o.video) {
     if (o.progress) *o.progress << "report: rendering the representative run " << r.id << '\n';
-    if (render_run(st, r, vdir.string(), o.exe.empty() ? self_exe() : o.exe, o.progress) &&
-        fs::exists(vdir / "video.mp4")) {
+    if (render_run(st, r, vdir.string(), o.progress) && fs::exists(vdir / "video.mp4")) {
       vrel = "report/representative/video.mp4";
       sheet = (vdir / "contact_sheet.png").string();
     }
   }
   std::ostringstream h;
   h << "<h2>Representative run</h2>\n<p><code>" << html_escape(r.id)
-    << "</code>: " << html_escape(run_values_text(st, r)) << " (forecaster "
-    << html_escape(r.forecaster) << ", safety " << html_escape(r.safety) << ", seed " << r.seed
-    << ")</p>\n<div class=row>";
+    << "</code>: " << html_escape(run_values_text(st, r, occlusion_type(st))) << " (forecaster "
+    << html_escape(forecaster_words(r.forecaster)) << ", " << html_escape(rule_words(r.safety))
+    << ", seed " << r.seed
+    << "). The camera keeps the person and the robot in view; red spheres mark occluded "
+       "joints, larger red and amber spheres robot- and human-caused contacts, green and red "
+       "rays what a line-of-sight sensor sees and misses.</p>\n<div class=row>";
   if (!vrel.empty())
     h << "<video controls loop muted width=640 src=\"" << html_escape(vrel) << "\"></video>\n";
   else
@@ -503,6 +567,7 @@ const char* kStyle =
 // human-caused contact, time below the separation distance). The first thing a reader needs.
 struct Headline {
   std::string occlusion, forecaster, safety;
+  std::string level, cell;  // in words (RunInfo)
   int n = 0;
   double success = 0, robot_caused = 0, human_caused = 0;
   Cell time, below, false_stop, missed_stop, brier;
@@ -534,7 +599,13 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
                                out[k].forecaster == i.forecaster && out[k].safety == i.safety))
       ++k;
     if (k == out.size()) {
-      out.push_back({i.occlusion, i.forecaster, i.safety});
+      Headline h;
+      h.occlusion = i.occlusion;
+      h.forecaster = i.forecaster;
+      h.safety = i.safety;
+      h.level = i.level.empty() ? "-" : i.level;
+      h.cell = i.cell;
+      out.push_back(h);
       times.emplace_back();
       belows.emplace_back();
       falses.emplace_back();
@@ -598,17 +669,17 @@ std::string headline_html(const std::vector<Headline>& hs) {
        "stopped where it would go on (false stops) and going on where it would stop (missed "
        "stops), and the Brier score of the forecast rule's predicted risk against the violation "
        "the true future produces for the trajectory taken; 95% Student-t intervals.</p>\n"
-       "<table><tr><th>occlusion</th><th>forecaster</th><th>safety rule</th><th>runs</th>"
+       "<table><tr><th>occlusion</th><th>forecaster or safety rule</th><th>runs</th>"
        "<th>success</th><th>task time (s)</th><th>robot-caused contact</th><th>human-caused "
        "contact</th><th>below separation (s)</th><th>false stops (s)</th><th>missed stops (s)"
        "</th><th>risk Brier score</th></tr>\n";
   for (const Headline& h : hs)
-    t << "<tr><td>" << html_escape(h.occlusion) << "</td><td>" << html_escape(h.forecaster)
-      << "</td><td>" << html_escape(h.safety) << "</td><td>" << h.n << "</td><td>"
-      << number_text(h.success) << "</td><td>" << interval_text(h.time) << "</td><td>"
-      << number_text(h.robot_caused) << "</td><td>" << number_text(h.human_caused) << "</td><td>"
-      << interval_text(h.below) << "</td><td>" << interval_text(h.false_stop) << "</td><td>"
-      << interval_text(h.missed_stop) << "</td><td>" << interval_text(h.brier) << "</td></tr>\n";
+    t << "<tr><td>" << html_escape(h.level) << "</td><td>" << html_escape(h.cell) << "</td><td>"
+      << h.n << "</td><td>" << number_text(h.success) << "</td><td>" << interval_text(h.time)
+      << "</td><td>" << number_text(h.robot_caused) << "</td><td>" << number_text(h.human_caused)
+      << "</td><td>" << interval_text(h.below) << "</td><td>" << interval_text(h.false_stop)
+      << "</td><td>" << interval_text(h.missed_stop) << "</td><td>" << interval_text(h.brier)
+      << "</td></tr>\n";
   t << "</table>\n";
   // Reliability of the predicted risk, forecast-rule cells only.
   bool any = false;
@@ -619,15 +690,14 @@ std::string headline_html(const std::vector<Headline>& hs) {
        "based on a forecast, binned, against how often the true future violated the separation "
        "along the trajectory the robot then took (decisions in the bin: observed violation "
        "frequency). A calibrated rule has each frequency inside its bin.</p>\n<table><tr>"
-       "<th>occlusion</th><th>forecaster</th>";
+       "<th>occlusion</th><th>forecaster</th>";  // forecast-rule cells: the cell is the forecaster
   for (const char* b : kRiskBinNames) t << "<th>" << html_escape(b) << "</th>";
   t << "</tr>\n";
   for (const Headline& h : hs) {
     double n = 0;
     for (double v : h.bin_n) n += v;
     if (n == 0) continue;
-    t << "<tr><td>" << html_escape(h.occlusion) << "</td><td>" << html_escape(h.forecaster)
-      << "</td>";
+    t << "<tr><td>" << html_escape(h.level) << "</td><td>" << html_escape(h.cell) << "</td>";
     for (int b = 0; b < 4; ++b)
       t << "<td>" << number_text(h.bin_n[b]) << ": "
         << (h.bin_n[b] > 0 ? number_text(h.bin_v[b] / h.bin_n[b]) : std::string("-")) << "</td>";
@@ -660,19 +730,18 @@ std::string headline_table_text(const std::string& dir) {
   const std::vector<Headline> hs = headline(st, read_results(st, dir));
   std::ostringstream t;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %-22s %-9s %5s %8s %-22s %7s %7s %-22s %7s %7s\n",
-                "occlusion", "forecaster", "safety", "runs", "success", "task time (s)", "robot-",
-                "human-", "below separation (s)", "false", "missed");
+  std::snprintf(line, sizeof line, "%-18s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s\n", "occlusion",
+                "forecaster or safety rule", "runs", "success", "task time (s)", "robot-", "human-",
+                "below separation (s)", "false", "missed");
   t << line;
-  std::snprintf(line, sizeof line, "%-10s %-22s %-9s %5s %8s %-22s %7s %7s %-22s %7s %7s\n", "", "",
-                "", "", "", "", "caused", "caused", "", "stops", "stops");
+  std::snprintf(line, sizeof line, "%-18s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s\n", "", "", "",
+                "", "", "caused", "caused", "", "stops", "stops");
   t << line;
   for (const Headline& h : hs) {
-    std::snprintf(line, sizeof line,
-                  "%-10s %-22s %-9s %5d %8.2f %-22s %7.2f %7.2f %-22s %7.2f %7.2f\n",
-                  h.occlusion.c_str(), h.forecaster.c_str(), h.safety.c_str(), h.n, h.success,
-                  interval_text(h.time).c_str(), h.robot_caused, h.human_caused,
-                  interval_text(h.below).c_str(), h.false_stop.n ? h.false_stop.mean : 0.0,
+    std::snprintf(line, sizeof line, "%-18s %-35s %5d %8.2f %-22s %7.2f %7.2f %-22s %7.2f %7.2f\n",
+                  h.level.c_str(), h.cell.c_str(), h.n, h.success, interval_text(h.time).c_str(),
+                  h.robot_caused, h.human_caused, interval_text(h.below).c_str(),
+                  h.false_stop.n ? h.false_stop.mean : 0.0,
                   h.missed_stop.n ? h.missed_stop.mean : 0.0);
     t << line;
   }
@@ -697,9 +766,10 @@ std::string write_report(const ReportOptions& o) {
   for (size_t k = 0; k < st.fields.size(); ++k)
     page << (k ? ", " : "") << "<code>" << html_escape(st.fields[k]) << "</code>";
   if (st.fields.empty()) page << "none";
-  page << ". Occlusion level: <code>"
-       << html_escape(st.report.occlusion.empty() ? "(none swept)" : st.report.occlusion)
-       << "</code>. Every point is the mean over the runs of its cell (seeds and the swept "
+  page << ". Occlusion level: "
+       << html_escape(st.report.occlusion.empty() ? "none swept" : occlusion_axis(st)) << " (<code>"
+       << html_escape(st.report.occlusion)
+       << "</code>). Every point is the mean over the runs of its cell (seeds and the swept "
           "fields not shown in the figure); error bars and table intervals are 95% Student-t "
           "intervals. Data: <a href=\"results.csv\">results.csv</a>, <a "
           "href=\"runs.csv\">runs.csv</a>.</p>\n";
@@ -708,15 +778,21 @@ std::string write_report(const ReportOptions& o) {
   page << headline_html(heads);
   if (!st.report.pareto.empty()) page << pareto_best_html(st, pareto_points(st, rows));
   page << video_section(st, o.dir, o);
-  for (const PlotSpec& p : all_plots(st, rows)) {
-    std::string b64;
-    const std::string svg = (rdir / (p.name + ".svg")).string();
-    if (!p.series.empty()) {
-      gnuplot_svg(p, svg);
-      b64 = base64(read_file_bytes(svg));
+  for (const PlotSpec& figure : all_plots(st, rows)) {
+    // The whole figure's table under its own name; each plot drawn of it (split_plot: at most
+    // six series each) with its own svg, gp and table.
+    write_file_atomically((rdir / (figure.name + ".csv")).string(), plot_table_csv(figure));
+    for (const PlotSpec& p : split_plot(figure)) {
+      std::string b64;
+      const std::string svg = (rdir / (p.name + ".svg")).string();
+      if (!p.series.empty()) {
+        gnuplot_svg(p, svg);
+        b64 = base64(read_file_bytes(svg));
+      }
+      if (p.name != figure.name)
+        write_file_atomically((rdir / (p.name + ".csv")).string(), plot_table_csv(p));
+      page << figure_html(p, b64);
     }
-    write_file_atomically((rdir / (p.name + ".csv")).string(), plot_table_csv(p));
-    page << figure_html(p, b64);
   }
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   page << "<p style=\"color:#888\">motron-sim report, " << number_text(sec) << " s.</p>\n"

@@ -1,6 +1,10 @@
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "motron/error.h"
@@ -54,11 +58,34 @@ namespace {
 std::string gp_quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    if (c == '\n') {  // gnuplot reads \n in double quotes as a line break (tic labels)
+      out += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out + "\"";
 }
+
+// A tic label broken into lines of about `width` characters at spaces, so that eight
+// categories' names fit under a 960-pixel plot.
+std::string wrap(const std::string& text, size_t width = 14) {
+  std::string out, line;
+  std::istringstream words(text);
+  std::string w;
+  while (words >> w) {
+    if (!line.empty() && line.size() + 1 + w.size() > width) {
+      out += (out.empty() ? "" : "\n") + line;
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + w;
+  }
+  return out + (out.empty() ? "" : "\n") + line;
+}
+
+const char* kColours[] = {"#1f6fe0", "#e07b00", "#1a9e3a", "#9b3fd9",
+                          "#00a5b0", "#c9a400", "#d62728", "#555555"};
 
 std::string gp_number(double v) {
   return std::isfinite(v) ? number_text(v) : "NaN";
@@ -93,14 +120,13 @@ std::string line_script(const PlotSpec& p) {
   }
   if (p.categorical_x) {
     gp << "set xrange [-0.5:" << (double(cats.size()) - 0.5) << "]\nset xtics (";
-    for (size_t c = 0; c < cats.size(); ++c) gp << (c ? ", " : "") << gp_quote(cats[c]) << ' ' << c;
+    for (size_t c = 0; c < cats.size(); ++c)
+      gp << (c ? ", " : "") << gp_quote(wrap(cats[c])) << ' ' << c;
     gp << ")\n";
   }
-  // Colour by the label's first part (the forecaster), dash and point type by the rest (the
-  // occlusion level): gnuplot's default colour cycle repeats after 8 series, which made two of
-  // nine series look alike.
-  static const char* kColours[] = {"#1f6fe0", "#e07b00", "#1a9e3a", "#9b3fd9",
-                                   "#00a5b0", "#c9a400", "#d62728", "#555555"};
+  // Colour by the series' palette index (the same forecaster in every facet), else by the
+  // label's first part (the forecaster); dash and point type by the rest (the occlusion level):
+  // gnuplot's default colour cycle repeats after 8 series, which made two of nine look alike.
   std::vector<std::string> heads, tails;
   auto index_of = [](std::vector<std::string>& v, const std::string& x) {
     for (size_t i = 0; i < v.size(); ++i)
@@ -112,7 +138,8 @@ std::string line_script(const PlotSpec& p) {
   for (size_t i = 0; i < p.series.size(); ++i) {
     const std::string& label = p.series[i].label;
     const size_t comma = label.find(", ");
-    const size_t c = index_of(heads, label.substr(0, comma));
+    const size_t head = index_of(heads, label.substr(0, comma));
+    const size_t c = p.series[i].colour >= 0 ? size_t(p.series[i].colour) : head;
     const size_t t = index_of(tails, comma == std::string::npos ? "" : label.substr(comma + 2));
     gp << (i ? ", " : "") << "$d" << i << " using 1:2:3:4 with yerrorlines lw 1.5 lc rgb '"
        << kColours[c % 8] << "' dt " << (t % 5 + 1) << " pt " << (t % 6 + 5) << " ps 0.7 title "
@@ -147,11 +174,17 @@ std::string bar_script(const PlotSpec& p) {
   gp << "set style data histograms\nset style histogram errorbars gap 2 lw 1\n"
         "set style fill solid 0.6 border -1\nset boxwidth 0.9\nset xzeroaxis lt -1\nset yrange ["
      << (low < 0 ? gp_number(1.15 * low) : std::string("0")) << ":*]\n";
+  // Explicit tics (histogram slots are 0..k-1): a label in the data cannot be broken into lines.
+  gp << "set xtics (";
+  for (size_t c = 0; c < cats.size(); ++c)
+    gp << (c ? ", " : "") << gp_quote(wrap(cats[c])) << ' ' << c;
+  gp << ")\n";
   gp << "plot ";
   for (size_t i = 0; i < p.series.size(); ++i) {
     const int c = 2 + 3 * int(i);
-    gp << (i ? ", " : "") << "$d using " << c << ":" << c + 1 << ":" << c + 2
-       << (i == 0 ? ":xtic(1)" : "") << " title " << gp_quote(p.series[i].label);
+    const int colour = p.series[i].colour >= 0 ? p.series[i].colour : int(i);
+    gp << (i ? ", " : "") << "$d using " << c << ":" << c + 1 << ":" << c + 2 << " lc rgb '"
+       << kColours[colour % 8] << "' title " << gp_quote(p.series[i].label);
   }
   gp << '\n';
   return gp.str();
@@ -189,7 +222,7 @@ std::string plot_table_csv(const PlotSpec& p) {
   std::string out = "series," + csv_cell(p.xlabel) + ",n,mean,ci95_low,ci95_high\n";
   for (const Series& s : p.series)
     for (const Point& pt : s.points)
-      out += csv_cell(s.label) + "," +
+      out += csv_cell(s.key.empty() ? s.label : s.key) + "," +
              csv_cell(p.categorical_x || p.bars ? pt.xlabel : number_text(pt.x)) + "," +
              std::to_string(pt.cell.n) + "," + number_text(pt.cell.mean) + "," +
              (pt.cell.n > 1 ? number_text(pt.cell.lo) : "") + "," +
@@ -199,7 +232,7 @@ std::string plot_table_csv(const PlotSpec& p) {
 
 std::string plot_table_html(const PlotSpec& p) {
   std::ostringstream h;
-  h << "<table><tr><th>series</th><th>" << html_escape(p.xlabel)
+  h << "<table><tr><th>" << html_escape(p.series_title) << "</th><th>" << html_escape(p.xlabel)
     << "</th><th>n</th><th>mean</th><th>95% CI</th></tr>\n";
   for (const Series& s : p.series)
     for (const Point& pt : s.points) {
@@ -214,6 +247,180 @@ std::string plot_table_html(const PlotSpec& p) {
     }
   h << "</table>\n";
   return h.str();
+}
+
+std::string slug(const std::string& words) {
+  std::string out;
+  for (char c : words) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-';
+    if (keep)
+      out += char(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '_')
+      out += '_';
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out;
+}
+
+namespace {
+
+// The distinct labels of a plot in first-seen order: every series with the same label gets the
+// same palette index and the same part, whichever facet it is in.
+std::vector<std::string> distinct_labels(const std::vector<Series>& series) {
+  std::vector<std::string> out;
+  for (const Series& s : series)
+    if (std::find(out.begin(), out.end(), s.label) == out.end()) out.push_back(s.label);
+  return out;
+}
+
+size_t position(const std::vector<std::string>& v, const std::string& x) {
+  return size_t(std::find(v.begin(), v.end(), x) - v.begin());
+}
+
+// Cuts one plot's series into parts of at most kMaxSeries by the labels' place in `order`.
+std::vector<PlotSpec> cut_into_parts(const PlotSpec& p, const std::vector<std::string>& order) {
+  const size_t parts = (order.size() + kMaxSeries - 1) / kMaxSeries;
+  if (p.series.size() <= kMaxSeries || parts <= 1) return {p};
+  const size_t per = (order.size() + parts - 1) / parts;  // nearly equal parts
+  std::vector<PlotSpec> out;
+  for (size_t k = 0; k < parts; ++k) {
+    PlotSpec q = p;
+    q.series.clear();
+    for (const Series& s : p.series)
+      if (position(order, s.label) / per == k) q.series.push_back(s);
+    if (q.series.empty()) continue;
+    q.name += "_part" + std::to_string(k + 1);
+    q.title += " (part " + std::to_string(k + 1) + " of " + std::to_string(parts) + ")";
+    out.push_back(q);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<PlotSpec> split_plot(const PlotSpec& plot) {
+  PlotSpec p = plot;
+  std::vector<std::string> facets;
+  for (const Series& s : p.series)
+    if (!s.facet.empty() && std::find(facets.begin(), facets.end(), s.facet) == facets.end())
+      facets.push_back(s.facet);
+  if (p.series.size() <= kMaxSeries) {
+    // One plot: a legend names the facet as well.
+    if (facets.size() > 1)
+      for (Series& s : p.series) s.label += s.facet.empty() ? "" : ", " + s.facet;
+    return {p};
+  }
+  const std::vector<std::string> order = distinct_labels(p.series);
+  for (Series& s : p.series) s.colour = int(position(order, s.label));
+  if (facets.size() <= 1) {
+    if (facets.size() == 1) p.title += ", " + facets[0];
+    return cut_into_parts(p, order);
+  }
+  std::vector<PlotSpec> out;
+  for (const std::string& f : facets) {
+    PlotSpec q = p;
+    q.series.clear();
+    for (const Series& s : p.series)
+      if (s.facet == f) q.series.push_back(s);
+    q.name += "_" + slug(f);
+    q.title += ", " + f;
+    for (const PlotSpec& part : cut_into_parts(q, order)) out.push_back(part);
+  }
+  return out;
+}
+
+std::string forecaster_words(const std::string& f) {
+  static const std::map<std::string, std::string> words = {
+      {"motron", "Motron"},
+      {"motron (last seen)", "Motron (occluded joints: last seen)"},
+      {"zero-velocity", "zero velocity"},
+      {"constant-velocity", "constant velocity"},
+      {"none", "worst-case reachable set"},
+      {"oracle", "oracle (true future)"}};
+  const auto it = words.find(f);
+  return it == words.end() ? f : it->second;
+}
+
+std::string rule_words(const std::string& r) {
+  static const std::map<std::string, std::string> words = {
+      {"forecast", "forecast rule"}, {"iso", "ISO 13855 rule"}, {"none", "no safety layer"}};
+  const auto it = words.find(r);
+  return it == words.end() ? r : it->second;
+}
+
+std::string cell_words(const std::string& forecaster, const std::string& rule) {
+  return rule == "forecast" ? forecaster_words(forecaster) : rule_words(rule);
+}
+
+namespace {
+
+// occlusion.N.FIELD -> FIELD ("" when the field is not of an occlusion model).
+std::string occlusion_param(const std::string& field) {
+  if (field.rfind("occlusion.", 0) != 0) return "";
+  const size_t dot = field.find('.', 10);
+  return dot == std::string::npos ? "" : field.substr(dot + 1);
+}
+
+std::string occlusion_noun(const std::string& type) {
+  if (type == "random_dropout") return "joint dropout";
+  if (type == "dropped_frames") return "dropped frames";
+  return "occlusion";
+}
+
+}  // namespace
+
+std::string field_words(const std::string& field, const std::string& type) {
+  if (occlusion_param(field) == "rate") return occlusion_noun(type) + " rate (%)";
+  if (occlusion_param(field) == "sigma") return "rotation noise (rad)";
+  static const std::map<std::string, std::string> words = {
+      {"occlusion", "occlusion"},
+      {"human.clip", "clip"},
+      {"human.position", "start position of the person (m)"},
+      {"human.yaw_deg", "heading of the person (deg)"},
+      {"human.time_offset_ms", "clip start offset (ms)"},
+      {"human.cross_time_ms", "time the person reaches the crossing point (ms)"},
+      {"forecaster.type", "forecaster"},
+      {"forecaster.occluded_input", "input of occluded joints"},
+      {"safety.rule", "safety rule"},
+      {"safety.separation_m", "separation distance (m)"},
+      {"safety.stop_risk", "risk at which the robot stops"},
+      {"seed", "seed"}};
+  const auto it = words.find(field);
+  return it == words.end() ? field : it->second;
+}
+
+std::string percent_text(const std::string& value) {
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (end == value.c_str()) return value;
+  return number_text(std::round(v * 1000) / 10);  // 0.3 -> 30, 0.125 -> 12.5
+}
+
+std::string level_words(const std::string& field, const std::string& type,
+                        const std::string& value) {
+  if (field.empty() || value == "-") return "";
+  if (occlusion_param(field) == "rate") {
+    const std::string pct = percent_text(value);
+    return pct == "0" ? "no occlusion" : pct + " % " + occlusion_noun(type);
+  }
+  std::string label = field_words(field, type);
+  const size_t unit = label.find(" (");
+  if (unit != std::string::npos) label = label.substr(0, unit);
+  return label + " " + value;
+}
+
+std::string metric_words(const std::string& metric) {
+  static const std::map<std::string, std::string> words = {
+      {"mae_l2", "Euler-angle error, mean L2 over joints (rad)"},
+      {"joint_angle_error_rad", "joint angle error, geodesic (rad)"},
+      {"nll", "negative log-likelihood of the true future (nats)"},
+      {"min_distance_m", "minimum human-robot distance (m)"},
+      {"protective_stops", "protective stops per run"},
+      {"task_time_s", "task time of the successful runs (s)"},
+      {"task_success", "share of runs that completed the task"},
+      {"predicted_rotation_std_rad", "predicted rotation std (rad)"}};
+  const auto it = words.find(metric);
+  return it == words.end() ? metric : it->second;
 }
 
 std::string base64(const std::string& in) {

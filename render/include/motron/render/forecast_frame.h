@@ -35,12 +35,30 @@ struct HorizonGhosts {
   std::vector<SampledPose> samples;  // optional cloud of sampled poses, drawn as small dots
 };
 
+// A sphere drawn into the frame, e.g. a contact point or a sensor (world position, metres).
+struct Marker {
+  Vec3d position = Vec3d::Zero();
+  double radius = 0.05;
+  std::array<float, 4> rgba = {1, 0, 0, 1};  // alpha < 1 draws it transparent
+};
+
+// A thin rod from `from` to `to`, e.g. a sensor's ray to a joint (world positions, metres).
+struct Segment {
+  Vec3d from = Vec3d::Zero(), to = Vec3d::Zero();
+  double radius = 0.006;
+  std::array<float, 4> rgba = {1, 1, 1, 1};
+};
+
 struct ForecastFrame {
   double time_s = 0;  // shown in the overlay
   int frame = 0;
   std::string label;  // e.g. "Motron h36m_gen" or "baseline: constant velocity"
   std::vector<HorizonGhosts> horizons;
   std::vector<int> occluded_joints;  // skeleton joints marked with a red sphere
+  // Decorations the caller computes (the scenario renderer: contacts, sensor rays); drawn
+  // unlit-ish (some emission) so that their colour reads the same in light and shadow.
+  std::vector<Marker> markers;
+  std::vector<Segment> segments;
 };
 
 // How a mode's probability becomes its visible opacity (the fraction of the ghost's colour that

@@ -25,6 +25,7 @@
 #include "motron/render/gl_context.h"
 #include "motron/render/humanoid_binding.h"
 #include "motron/render/image.h"
+#include "motron/render/interaction_camera.h"
 
 namespace motron::render {
 
@@ -39,6 +40,10 @@ struct CameraSpec {
     kFixed,     // a free camera at lookat/distance/azimuth/elevation
     kTracking,  // follows the human's root subtree centre of mass at distance/azimuth/elevation
     kNamed,     // a <camera> of the model, by name
+    // keeps the human's root, `frame_bodies` / `frame_sites` and the likeliest ghost of each
+    // horizon in view together at azimuth/elevation, distance from their spread
+    // (interaction_camera.h)
+    kInteraction,
   };
   Kind kind = Kind::kTracking;
   std::string name;                 // kNamed
@@ -46,8 +51,14 @@ struct CameraSpec {
   double distance = 4.5;            // metres
   double azimuth = 120;             // degrees (MuJoCo's convention)
   double elevation = -15;           // degrees
+  // kInteraction: what to keep in view besides the human (e.g. the robot's base body and tool
+  // site), and how; lookat.z() is the view's height. fovy and aspect are taken from the model
+  // and the image size.
+  std::vector<int> frame_bodies, frame_sites;
+  InteractionFraming framing;
 };
-// "fixed", "track" or "tracking", or "camera:NAME" / any other string naming a model camera.
+// "fixed", "track" or "tracking", "interaction", or "camera:NAME" / any other string naming a
+// model camera.
 CameraSpec parse_camera(const std::string& text);
 
 struct RenderOptions {
@@ -56,7 +67,7 @@ struct RenderOptions {
   Preset preset = Preset::kFast;
   CameraSpec camera;
   OpacityMapping opacity_mapping = OpacityMapping::kRelativeToMax;
-  double max_opacity = 0.8;          // opacity of the likeliest mode; kept <= 0.95 (never opaque)
+  double max_opacity = 0.8;  // opacity of the likeliest mode; kept <= 0.95 (never opaque)
   // Ghost limbs are drawn this much thinner than the real human's, so that where a ghost
   // overlaps the human (short horizons, models without root motion) the human's own surface
   // still shows around it.
@@ -94,15 +105,22 @@ class ForecastRenderer {
   mjvCamera& camera() { return cam_; }
   // Number of ghost geoms (modes and sample dots) added in the last render.
   int last_ghost_geoms() const { return last_ghost_geoms_; }
+  // The interaction camera's view in the last render (smoothed; kInteraction only).
+  const InteractionView& last_interaction_view() const { return interaction_view_; }
+  // Where a world point appears in the last rendered image: pixel (x, y), y downwards, from the
+  // top-left corner; false when the point is behind the camera.
+  bool project(const Vec3d& world, double* x, double* y) const;
 
  private:
-  void setup_camera(const mjData* state);
+  void setup_camera(const mjData* state, const ForecastFrame* forecast);
   void ensure_capacity(int extra_geoms);
   mjData* scratch(size_t index, const mjData* state);
   void add_ghost(const Pose& pose, const std::array<float, 3>& rgb, double opacity, size_t slot,
                  const mjData* state);
   void add_samples(const HorizonGhosts& h, size_t* slot, const mjData* state);
   void add_occlusion_markers(const ForecastFrame& f, const mjData* state);
+  void add_decorations(const ForecastFrame& f);
+  void place_interaction_camera(const mjData* state, const ForecastFrame* forecast);
   void add_floor_and_light();
   void draw_overlay(const ForecastFrame* f, const mjData* state);
   mjvGeom* new_geom();
@@ -121,6 +139,8 @@ class ForecastRenderer {
   std::vector<mjData*> scratch_;
   std::vector<uint8_t> readback_;
   int last_ghost_geoms_ = 0;
+  InteractionSmoother smoother_{0};
+  InteractionView interaction_view_;
 };
 
 }  // namespace motron::render

@@ -244,6 +244,10 @@ const render::ForecastRenderer& RunRenderer::renderer() const {
   return *impl_->renderer;
 }
 
+const render::Image& RunRenderer::last_image() const {
+  return impl_->img;
+}
+
 void RunRenderer::close() {
   Impl& r = *impl_;
   r.video->close();

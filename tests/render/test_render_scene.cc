@@ -372,6 +372,115 @@ TEST(RenderScene, CameraPresets) {
   EXPECT_THROW(bad.render(s.data.get()), Error);
 }
 
+// ---------------------------------------------------------------- the interaction camera
+
+// Human at the origin, robot 2 m along +x, seen side on (azimuth 90: the camera looks along +y)
+// and level: the view is centred between them, and the outermost corner of the robot's column
+// (x = 2.5, 0.5 m nearer the camera) sets the distance: 1.5 m across at tan_x, plus 0.5 m.
+TEST(InteractionCamera, LooksBetweenAndFitsTheWidestCorner) {
+  InteractionFraming f;
+  const InteractionView v = interaction_view({Vec3d(0, 0, 0.95), Vec3d(2, 0, 0.3)}, 0.9, 90, 0, f);
+  EXPECT_NEAR(v.lookat.x(), 1.0, 1e-12);
+  EXPECT_NEAR(v.lookat.y(), 0.0, 1e-12);
+  EXPECT_NEAR(v.lookat.z(), 0.9, 1e-12);
+  const double tan_x = std::tan(22.5 * M_PI / 180) * 4 / 3;
+  EXPECT_NEAR(v.distance, 1.5 / tan_x + 0.5, 1e-9);
+  // Close together, the person's height decides (1.0 m above the lookat), never below the
+  // minimum; far apart the maximum holds.
+  const InteractionView close = interaction_view({Vec3d(0, 0, 1), Vec3d(0.1, 0, 1)}, 0.9, 90, 0, f);
+  EXPECT_NEAR(close.distance, std::max(f.min_distance, 1.0 / std::tan(22.5 * M_PI / 180) + 0.5),
+              1e-9);
+  EXPECT_EQ(interaction_view({Vec3d(0, 0, 1), Vec3d(40, 0, 1)}, 0.9, 90, 0, f).distance,
+            f.max_distance);
+}
+
+// Seen from above at -25 degrees, a separation along the view needs more distance than the same
+// separation across it: the nearer body drops towards the bottom edge.
+TEST(InteractionCamera, DepthSeparationNeedsMoreRoomThanAFlatBoxWould) {
+  InteractionFraming f;
+  const double across =
+      interaction_view({Vec3d(0, 0, 1), Vec3d(5, 0, 1)}, 0.9, 90, -25, f).distance;
+  const double along = interaction_view({Vec3d(0, 0, 1), Vec3d(0, 5, 1)}, 0.9, 90, -25, f).distance;
+  EXPECT_GT(along, across);
+  EXPECT_GT(across, 5 / 2 / (std::tan(22.5 * M_PI / 180) * 4 / 3));
+}
+
+TEST(InteractionCamera, SmootherLagsByItsTimeConstantAndResetsOnARewind) {
+  InteractionSmoother s(0.5);
+  InteractionView a, b;
+  a.distance = 2;
+  b.lookat = Vec3d(1, 0, 0);
+  b.distance = 4;
+  EXPECT_EQ(s.update(a, 0.0).distance, 2);     // the first frame takes the target
+  const InteractionView v = s.update(b, 0.5);  // one time constant later: 63 % of the way
+  EXPECT_NEAR(v.distance, 2 + 2 * (1 - std::exp(-1.0)), 1e-12);
+  EXPECT_NEAR(v.lookat.x(), 1 - std::exp(-1.0), 1e-12);
+  EXPECT_EQ(s.update(a, 0.1).distance, 2);  // time went back: a new run
+}
+
+// In a rendered frame the camera looks between the human (pelvis at the origin) and the
+// obstacle body (1.2, 0.9), and both appear inside the image.
+TEST(InteractionCamera, RenderedFrameShowsHumanAndPartner) {
+  Scene s;
+  RenderOptions o = fixed_camera_options(Preset::kFast);
+  o.camera = parse_camera("interaction");
+  ASSERT_EQ(o.camera.kind, CameraSpec::Kind::kInteraction);
+  const int obstacle = mj_name2id(s.model.get(), mjOBJ_BODY, "obstacle");
+  ASSERT_GE(obstacle, 0);
+  o.camera.frame_bodies = {obstacle};
+  o.camera.lookat = Vec3d(0, 0, 0.9);
+  ForecastRenderer r(s.model.get(), *s.binding, o);
+  const Image img = r.render(s.data.get());
+  keep(img, "interaction_camera");
+  const InteractionView& v = r.last_interaction_view();
+  EXPECT_NEAR(v.lookat.x(), 0.6, 1e-9);
+  EXPECT_NEAR(v.lookat.y(), 0.45, 1e-9);
+  EXPECT_NEAR(r.camera().distance, v.distance, 1e-12);
+  EXPECT_LT(v.distance, 5.0);  // closer than the fixed test camera
+  for (const Vec3d& p : {Vec3d(0, 0, 0.95), Vec3d(1.2, 0.9, 0.3), Vec3d(0, 0, 1.6)}) {
+    double x = -1, y = -1;
+    ASSERT_TRUE(r.project(p, &x, &y));
+    EXPECT_GT(x, 0);
+    EXPECT_LT(x, img.width);
+    EXPECT_GT(y, 0);
+    EXPECT_LT(y, img.height);
+  }
+}
+
+// A marker is drawn where project() says: red at the projected centre of a red sphere on the
+// empty floor, which was not red before; a segment likewise at its projected midpoint.
+TEST(RenderScene, MarkerAndSegmentAppearAtTheirProjectedPoints) {
+  Scene s;
+  ForecastRenderer r(s.model.get(), *s.binding, fixed_camera_options(Preset::kFast));
+  const Image plain = r.render(s.data.get());
+  ForecastFrame f;
+  Marker m;
+  m.position = Vec3d(-0.8, 1.2, 0.4);
+  m.radius = 0.12;
+  m.rgba = {0.95f, 0.0f, 0.0f, 1.0f};
+  f.markers.push_back(m);
+  Segment seg;
+  seg.from = Vec3d(-1.5, -1.0, 0.3);
+  seg.to = Vec3d(-1.5, 1.0, 0.3);
+  seg.radius = 0.02;
+  seg.rgba = {0.1f, 0.85f, 0.25f, 1.0f};
+  f.segments.push_back(seg);
+  const Image marked = r.render(s.data.get(), &f);
+  keep(marked, "marker_and_segment");
+  double x = 0, y = 0;
+  ASSERT_TRUE(r.project(m.position, &x, &y));
+  const uint8_t* p = marked.pixel(int(x), int(y));
+  EXPECT_GT(p[0], 180);
+  EXPECT_LT(p[1], 70);
+  EXPECT_LT(p[2], 70);
+  EXPECT_LT(plain.pixel(int(x), int(y))[0], 180);
+  ASSERT_TRUE(r.project(0.5 * (seg.from + seg.to), &x, &y));
+  const uint8_t* q = marked.pixel(int(x), int(y));
+  EXPECT_GT(q[1], 150);
+  EXPECT_LT(q[0], 120);
+  EXPECT_LT(q[2], 150);
+}
+
 TEST(RenderScene, BindingMatchesSkeletonKinematics) {
   Scene s;
   const Pose p = stick_pose(0.4, Vec3d(0.2, -0.1, 0.9));

@@ -20,8 +20,8 @@ namespace motron::render {
 struct InteractionFraming {
   double fovy_deg = 45;        // the model's vertical field of view (MuJoCo's default)
   double aspect = 4.0 / 3;     // image width / height
-  double margin_m = 0.7;       // room around the outermost points for the bodies themselves
-  double height_m = 2.2;       // what must fit vertically (a person and some floor)
+  double margin_m = 0.5;       // room around each point for the body itself (metres)
+  double height_m = 1.9;       // each point's column reaches from the floor to this height
   double min_distance = 2.5;   // metres
   double max_distance = 12.0;  // metres
   double smoothing_s = 0.3;    // time constant of the lag; 0 = none

@@ -63,6 +63,7 @@ class RunRenderer {
   void close();
   // The renderer (its camera, projection) after the last frame; for tests.
   const render::ForecastRenderer& renderer() const;
+  const render::Image& last_image() const;
 
  private:
   // Contacts, sensors: what the scene shows besides the bodies.

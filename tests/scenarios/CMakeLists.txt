@@ -63,3 +63,9 @@ target_include_directories(test_safety PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${
 motron_add_test(test_benchmark_scenarios SOURCES test_benchmark_scenarios.cc LIBS motron_scenarios)
 target_include_directories(test_benchmark_scenarios PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
   ${CMAKE_SOURCE_DIR}/scenarios/src)
+
+# The study report's words and its split of crowded plots (at most six series), and the
+# scenario video's drawing: contact markers by class, the interaction camera on a run's scene.
+motron_add_test(test_report SOURCES test_report.cc LIBS motron_scenarios)
+target_include_directories(test_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
+  ${CMAKE_SOURCE_DIR}/scenarios/src)

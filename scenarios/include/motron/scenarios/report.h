@@ -7,7 +7,9 @@
 // forecaster; predicted rotation std of occluded against visible joints; NLL per occlusion level;
 // minimum distance, protective stops and task time per forecaster and safety rule. Each figure's
 // table gives the mean over the runs of a cell and its 95% Student-t confidence interval.
-// Plots are drawn by gnuplot (svg terminal) fed through a pipe.
+// Plots are drawn by gnuplot (svg terminal) fed through a pipe, at most six series each (a
+// crowded figure is split per occlusion level, then into parts), every label in words with units
+// (docs/studies.md). The representative run is rendered with the interaction camera.
 #pragma once
 
 #include <iosfwd>
@@ -18,7 +20,7 @@ namespace motron::scenarios {
 struct ReportOptions {
   std::string dir;                   // the study folder (plan.yaml, results.csv, runs/)
   bool video = true;                 // render the representative run if it has no video yet
-  std::string exe;                   // motron-sim for that render; "" = /proc/self/exe
+  std::string exe;                   // unused: the render runs in a forked child of the report
   std::ostream* progress = nullptr;  // what it is doing
 };
 

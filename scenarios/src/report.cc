@@ -17,7 +17,7 @@
 
 #include "motron/atomic_file.h"
 #include "motron/error.h"
-#include "motron/scenarios/runner.h"
+#include "motron/scenarios/run_render.h"
 #include "motron/scenarios/scenario_yaml.h"
 #include "motron/scenarios/study.h"
 #include "report_internal.h"
@@ -436,35 +436,32 @@ int representative_run(const Study& st, const std::string& dir) {
   return -1;
 }
 
-// The run rendered into DIR/report/representative with the interaction camera (both the person
-// and the robot in view, as close as they allow); false on failure. The run is made in a forked
-// child, not by `motron-sim run --set render.camera=...`: the scenario file's render.camera
-// accepts fixed and tracking only, and the child can set the parsed scenario's field directly.
-// The child dies with the report (PR_SET_PDEATHSIG), like the study's workers, and writes its
-// output to log.txt there.
-bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir, std::ostream* log) {
+// `motron-sim run BASE --render` of the run into DIR/report/representative with the
+// interaction camera (both the person and the robot in view, as close as they allow); false on
+// failure. The camera goes by MOTRON_RENDER_CAMERA (run_render.h): the scenario file's
+// render.camera accepts fixed and tracking only. A new program, not a fork that runs the
+// scenario itself: the caller may have threads (the demo's renderers), and a forked copy of a
+// threaded process can deadlock on a lock one of them held.
+bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
+                const std::string& exe, std::ostream* log) {
+  std::vector<std::string> args = {exe, "run", st.base_path, "--out", out_dir, "--render"};
+  for (const std::string& o : r.overrides) {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   fs::create_directories(out_dir);
   const std::string log_path = out_dir + "/log.txt";
   const pid_t pid = fork();
   if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // dies with the report, like the study's workers
     FILE* f = std::freopen(log_path.c_str(), "w", stdout);
     if (f) dup2(fileno(stdout), 2);
-    int code = 0;
-    try {
-      Scenario s = load_scenario(st.base_path, r.overrides);
-      s.render.camera = "interaction";
-      RunOptions ro;
-      ro.out_dir = out_dir;
-      ro.render = true;
-      ro.run_id = r.id;
-      run_scenario(s, ro);
-    } catch (const std::exception& e) {
-      std::fprintf(stdout, "motron-sim: error: %s\n", e.what());
-      code = 2;
-    }
-    std::fflush(stdout);
-    _exit(code);  // no atexit handlers or static destructors of the parent's state
+    setenv(kRenderCameraEnv, "interaction", 1);
+    execv(argv[0], argv.data());
+    _exit(127);
   }
   if (pid < 0) return false;
   int status = 0;
@@ -472,6 +469,12 @@ bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir, 
   const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (!ok && log) *log << "report: rendering " << r.id << " failed; see " << log_path << '\n';
   return ok;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("/proc/self/exe") : p.string();
 }
 
 // The run's swept values in words: "joint dropout rate (%): 30, clip: dataset-2_walk...".
@@ -501,7 +504,8 @@ std::string video_section(const Study& st, const std::string& dir, const ReportO
     }
   if (vrel.empty() && o.video) {
     if (o.progress) *o.progress << "report: rendering the representative run " << r.id << '\n';
-    if (render_run(st, r, vdir.string(), o.progress) && fs::exists(vdir / "video.mp4")) {
+    if (render_run(st, r, vdir.string(), o.exe.empty() ? self_exe() : o.exe, o.progress) &&
+        fs::exists(vdir / "video.mp4")) {
       vrel = "report/representative/video.mp4";
       sheet = (vdir / "contact_sheet.png").string();
     }

@@ -20,7 +20,7 @@ namespace motron::scenarios {
 struct ReportOptions {
   std::string dir;                   // the study folder (plan.yaml, results.csv, runs/)
   bool video = true;                 // render the representative run if it has no video yet
-  std::string exe;                   // unused: the render runs in a forked child of the report
+  std::string exe;                   // motron-sim for that render; "" = /proc/self/exe
   std::ostream* progress = nullptr;  // what it is doing
 };
 

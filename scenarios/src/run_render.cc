@@ -53,7 +53,11 @@ std::vector<ActiveContact> active_contacts(const Scene& scene, const mjData* d,
     if (robot_geom < 0) continue;
     ActiveContact a;
     a.position = vec(c.pos);
-    a.cls = classify_contact(ContactLog::approach_speed(m, d, c, robot_geom), robot_caused_speed);
+    a.approach_speed = ContactLog::approach_speed(m, d, c, robot_geom);
+    a.cls = classify_contact(a.approach_speed, robot_caused_speed);
+    const int human = robot_geom == c.geom2 ? b1 : b2;
+    const char* name = mj_id2name(m, mjOBJ_BODY, human);
+    a.region = name ? name : std::to_string(human);
     out.push_back(a);
   }
   return out;
@@ -132,6 +136,9 @@ struct RunRenderer::Impl {
   const Scene* scene = nullptr;
   std::vector<LineOfSightParams> sensors;
   std::vector<Vec3d> joint_world;
+  // The contacts grouped into events as the run's contact log does, so that a marker has its
+  // event's class (robot-caused if any step of it was), not only this step's.
+  std::unique_ptr<ContactEvents> events;
   Scenario s;
   Skeleton skel;
   std::string out_dir, label;
@@ -156,6 +163,7 @@ RunRenderer::RunRenderer(const Scenario& s, const Scene& scene, const Skeleton& 
   r.label = label;
   r.fps = model_fps;
   r.scene = &scene;
+  r.events = std::make_unique<ContactEvents>(s.safety.robot_caused_speed);
   for (const OcclusionSpec& o : s.occlusion)
     if (o.type == "line_of_sight") r.sensors.push_back(o.line_of_sight);
   r.binding =
@@ -223,10 +231,25 @@ void RunRenderer::frame(double t, int step, mjData* d, const Forecast* f, double
 
 void RunRenderer::add_scene_drawing(const mjData* d, render::ForecastFrame* ff) {
   Impl& r = *impl_;
-  const std::vector<ActiveContact> contacts =
-      active_contacts(*r.scene, d, r.s.safety.robot_caused_speed);
-  int robot_caused = 0;
+  std::vector<ActiveContact> contacts = active_contacts(*r.scene, d, r.s.safety.robot_caused_speed);
+  std::vector<ContactSample> samples;
   for (const ActiveContact& c : contacts) {
+    ContactSample k;
+    k.region = c.region;
+    k.approach_speed = c.approach_speed;
+    k.dist = -1e-3;  // only the class is read back
+    samples.push_back(k);
+  }
+  r.events->step(d->time, 1.0 / r.s.control_rate, samples);
+  int robot_caused = 0;
+  for (ActiveContact& c : contacts) {
+    // The open event of this body is its last one.
+    const std::vector<ContactEvent>& ev = r.events->events();
+    for (size_t i = ev.size(); i-- > 0;)
+      if (ev[i].region == c.region) {
+        c.cls = ev[i].cls;
+        break;
+      }
     ff->markers.push_back(contact_marker(c));
     robot_caused += c.cls == ContactClass::kRobotCaused;
   }

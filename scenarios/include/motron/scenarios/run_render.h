@@ -31,7 +31,9 @@ namespace motron::scenarios {
 // `robot_caused_speed`, as in contacts.h).
 struct ActiveContact {
   Vec3d position = Vec3d::Zero();
-  ContactClass cls = ContactClass::kHumanCaused;
+  ContactClass cls = ContactClass::kHumanCaused;  // of this step alone
+  std::string region;                             // the human body's name (contact log style)
+  double approach_speed = 0;                      // m/s
 };
 std::vector<ActiveContact> active_contacts(const Scene& scene, const mjData* d,
                                            double robot_caused_speed);

@@ -94,6 +94,13 @@ void finish_metrics(RunState& r) {
   }
   M.set("task_success", -1, "task", r.out.success ? 1 : 0);
   M.set("task_time_s", -1, "task", r.out.success ? r.out.task_time_s : NAN);
+  // Productivity of a task with cycles (workcell): completed cycles per minute of the run, which
+  // ends at the last cycle when the task succeeds.
+  if (const int cycles = r.st.task->cycles_done(); cycles >= 0) {
+    const double run_s = r.out.success ? r.out.task_time_s : r.out.simulated_s;
+    M.set("cycles_done", -1, "task", double(cycles));
+    M.set("cycles_per_min", -1, "task", run_s > 0 ? 60.0 * cycles / run_s : 0.0);
+  }
   M.set("simulated_s", -1, "task", r.out.simulated_s);
   M.set("forecast_queries", -1, "forecast", double(y.queries));
   M.set("padded_queries", -1, "forecast", double(y.padded_queries));

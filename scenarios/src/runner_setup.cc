@@ -6,6 +6,7 @@
 #include <filesystem>
 #include "motron/error.h"
 
+#include "motron/clip_sequence.h"
 #include "motron/model/checkpoint.h"
 #include "motron/scenarios/held_out.h"
 #include "motron/scenarios/iso_limits.h"
@@ -55,16 +56,49 @@ std::unique_ptr<OcclusionModel> make_model(const OcclusionSpec& o, const Skeleto
   return make_dropped_frames(o.rate, seed);
 }
 
+// The person's whole motion, before placement: the clip, or the sequence blended
+// (motron/clip_sequence.h).
+Clip human_motion(const Scenario& s) {
+  if (s.human.sequence.empty()) {
+    try {
+      return sim::import_clip(s.human.clip);
+    } catch (const Error& e) {
+      throw file_error(s.path, 0, std::string("human.clip: ") + e.what());
+    }
+  }
+  std::vector<ClipSegment> segments;
+  for (size_t i = 0; i < s.human.sequence.size(); ++i) {
+    const ClipSegmentSpec& g = s.human.sequence[i];
+    try {
+      segments.push_back({sim::import_clip(g.clip), g.from_s, g.to_s});
+    } catch (const Error& e) {
+      throw file_error(s.path, 0, "human.sequence." + std::to_string(i) + ".clip: " + e.what());
+    }
+  }
+  try {
+    return blend_sequence(segments, s.human.blend_s);
+  } catch (const Error& e) {
+    throw file_error(s.path, 0, std::string("human.sequence: ") + e.what());
+  }
+}
+
+// A sequence is held out only if every clip in it is: one training clip makes it "training",
+// else one unknown clip makes it "unknown".
+ClipSplit human_split(const Scenario& s, const TrainConfig& train) {
+  if (s.human.sequence.empty()) return clip_split(train, s.human.clip);
+  ClipSplit out = ClipSplit::kValidation;
+  for (const ClipSegmentSpec& g : s.human.sequence) {
+    const ClipSplit c = clip_split(train, g.clip);
+    if (c == ClipSplit::kTraining) return c;
+    if (c == ClipSplit::kUnknown) out = c;
+  }
+  return out;
+}
+
 }  // namespace
 
 Setup::Setup(const Scenario& scenario) : s(scenario) {
-  Clip raw;
-  try {
-    raw = sim::import_clip(s.human.clip);
-  } catch (const Error& e) {
-    throw file_error(s.path, 0, std::string("human.clip: ") + e.what());
-  }
-  clip = place_clip(s, raw);
+  clip = place_clip(s, human_motion(s));
   truth = std::make_unique<HumanTruth>(&clip, s.human.time_offset_s);
   scene = std::make_unique<Scene>(s, clip);
   fc = make_scenario_forecaster(s, clip, truth.get());
@@ -91,10 +125,9 @@ Setup::Setup(const Scenario& scenario) : s(scenario) {
   // Held out or not: judged against the checkpoint named in the file, whichever forecaster runs,
   // so that every run of a study on one clip says the same.
   if (fc.checkpoint_train)
-    clip_split = clip_split_name(motron::scenarios::clip_split(*fc.checkpoint_train, s.human.clip));
+    clip_split = clip_split_name(human_split(s, *fc.checkpoint_train));
   else if (!s.forecaster.checkpoint.empty() && std::filesystem::exists(s.forecaster.checkpoint))
-    clip_split = clip_split_name(motron::scenarios::clip_split(
-        load_checkpoint(s.forecaster.checkpoint).train, s.human.clip));
+    clip_split = clip_split_name(human_split(s, load_checkpoint(s.forecaster.checkpoint).train));
   const double period = 1.0 / s.control_rate;
   latency_steps = int(std::ceil(s.safety.reaction_s / period - 1e-9));
   // Every checked instant must lie inside the forecast: its present is T_r old.

@@ -13,8 +13,32 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 void read_human(YamlFields f, HumanSpec* h) {
-  f.require("clip");
-  f.file_path("clip", &h->clip);
+  if (f.has("sequence")) {
+    if (f.has("clip")) f.fail("clip", "give either clip or sequence (whose segments name clips)");
+    h->sequence.clear();
+    for (YamlFields g : f.list_of_maps("sequence")) {
+      ClipSegmentSpec seg;
+      g.require("clip");
+      g.file_path("clip", &seg.clip);
+      double from_ms = 0, to_ms = -1;
+      g.number("from_ms", &from_ms, 0, 1e9);
+      g.number("to_ms", &to_ms, -1, 1e9);
+      if (to_ms >= 0 && to_ms <= from_ms) g.fail("to_ms", "must be after from_ms (or -1: the end)");
+      seg.from_s = from_ms / 1000;
+      seg.to_s = to_ms < 0 ? -1 : to_ms / 1000;
+      g.finish();
+      h->sequence.push_back(seg);
+    }
+    if (h->sequence.empty()) f.fail("sequence", "needs at least one segment");
+    h->clip = h->sequence[0].clip;
+    double blend_ms = h->blend_s * 1000;
+    f.number("blend_ms", &blend_ms, 0, 1e5);
+    h->blend_s = blend_ms / 1000;
+  } else {
+    if (f.has("blend_ms")) f.fail("blend_ms", "only a sequence blends");
+    f.require("clip");
+    f.file_path("clip", &h->clip);
+  }
   std::string humanoid = h->humanoid;
   f.string("humanoid", &humanoid);
   if (humanoid != "auto") {
@@ -41,17 +65,26 @@ void read_human(YamlFields f, HumanSpec* h) {
 void read_robot(YamlFields f, RobotSpec* r) {
   std::string task = "handover";
   f.require("task");
-  f.choice("task", &task, {"handover", "crossing"});
-  r->task = task == "handover" ? Task::kHandover : Task::kCrossing;
-  r->model = robots_dir() + (r->task == Task::kHandover ? "/ur5e.xml" : "/mobile_base.xml");
+  f.choice("task", &task, {"handover", "crossing", "workcell"});
+  r->task = task == "handover"   ? Task::kHandover
+            : task == "workcell" ? Task::kWorkcell
+                                 : Task::kCrossing;
+  r->model = robots_dir() + (arm_task(r->task) ? "/ur5e.xml" : "/mobile_base.xml");
   f.file_path("model", &r->model);
   double yaw_deg = r->base_yaw / kDeg;
-  if (r->task == Task::kHandover) {
+  if (arm_task(r->task)) {
     f.vec3("base_position", &r->base_position);
     f.number("base_yaw_deg", &yaw_deg, -360, 360);
-    f.string("hand", &r->hand_joint);
     double lead_ms = r->lead_s * 1000, hold_ms = r->hold_s * 1000;
-    f.number("lead_ms", &lead_ms, 0, 5000);
+    if (r->task == Task::kHandover) {
+      f.string("hand", &r->hand_joint);
+      f.number("lead_ms", &lead_ms, 0, 5000);
+    } else {
+      f.require("stations");
+      f.vec3_list("stations", &r->stations);
+      if (r->stations.size() < 2) f.fail("stations", "a workcell needs at least two stations");
+      f.integer("cycles", &r->cycles, 1, 100000);
+    }
     f.number("hold_ms", &hold_ms, 0, 1e6);
     f.number("tolerance_m", &r->tolerance_m, 1e-3, 2);
     f.number("gain", &r->gain, 0.01, 100);
@@ -231,7 +264,7 @@ void read_obstacle(YamlFields f, ObstacleSpec* o) {
 }
 
 const char* task_name(Task t) {
-  return t == Task::kHandover ? "handover" : "crossing";
+  return t == Task::kHandover ? "handover" : t == Task::kWorkcell ? "workcell" : "crossing";
 }
 
 const char* forecaster_name(ForecasterKind k) {

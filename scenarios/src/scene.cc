@@ -132,7 +132,7 @@ Scene::Scene(const Scenario& s, const Clip& clip) {
           robot_base.empty()) {
         tinyxml2::XMLElement* body = copy->ToElement();
         robot_base = body->Attribute("name") ? body->Attribute("name") : "";
-        if (s.robot.task == Task::kHandover) {
+        if (arm_task(s.robot.task)) {
           body->SetAttribute("pos", mjcf_vec(s.robot.base_position).c_str());
           body->SetAttribute("quat", mjcf_yaw_quat(s.robot.base_yaw).c_str());
         }
@@ -214,16 +214,17 @@ Scene::Scene(const Scenario& s, const Clip& clip) {
   for (int g = 0; g < m->ngeom; ++g)
     if (is_robot_body(m->geom_bodyid[g]) && (m->geom_contype[g] || m->geom_conaffinity[g]))
       r.geoms.push_back(g);
-  if (s.robot.task == Task::kHandover) {
+  if (arm_task(s.robot.task)) {
     for (int i = 0; i < m->nsite; ++i) {
       const std::string n = mj_id2name(m, mjOBJ_SITE, i) ? mj_id2name(m, mjOBJ_SITE, i) : "";
       if (is_robot_body(m->site_bodyid[i]) && n.size() >= 4 && n.substr(n.size() - 4) == "tool")
         r.tool_site = i;
     }
     if (r.tool_site < 0)
-      throw file_error(s.path, 0,
-                       "robot.model: the handover task needs a site named '<robot>/tool' (" +
-                           s.robot.model + ")");
+      throw file_error(
+          s.path, 0,
+          "robot.model: the arm's tasks (handover, workcell) need a site named '<robot>/tool' (" +
+              s.robot.model + ")");
   } else {
     bool planar = r.joints.size() == 3;
     if (planar)

@@ -289,6 +289,7 @@ Study load_study(const std::string& path) {
       r.task = task_name(s.robot.task);
       r.seed = s.seed;
       uses(s.human.clip);
+      for (const ClipSegmentSpec& g : s.human.sequence) uses(g.clip);
       if (s.human.humanoid != "auto") uses(s.human.humanoid);
       uses(s.robot.model);
       if (s.forecaster.kind == ForecasterKind::kMotron) uses(s.forecaster.checkpoint);

@@ -22,7 +22,7 @@ TaskController::~TaskController() {
 }
 
 void TaskController::plan(const TaskTarget& target) {
-  target_ = target;
+  target_ = aim(target);
   law(state_.q, &nominal_);
   nominal_speed_ = point_speed(nominal_);
 }
@@ -103,9 +103,10 @@ TaskController::AfterPeriod TaskController::after_period(double scale) const {
 
 namespace {
 
-class HandoverController : public TaskController {
+// The UR5e's shared machinery: home pose, resolved-rate law towards target_.point, retraction.
+class ArmController : public TaskController {
  public:
-  HandoverController(const Scenario& s, const Scene& scene)
+  ArmController(const Scenario& s, const Scene& scene)
       : TaskController(scene, 1.0 / s.control_rate), spec_(s.robot) {
     const size_t n = r_.joints.size();
     home_ = spec_.home_qpos;
@@ -140,21 +141,6 @@ class HandoverController : public TaskController {
     *p = Vec3d(scratch_->site_xpos[3 * site], scratch_->site_xpos[3 * site + 1],
                scratch_->site_xpos[3 * site + 2]);
     return true;
-  }
-
-  double task_error(const Vec3d& truth, const mjData* d) const override {
-    const int site = r_.tool_site;
-    return (Vec3d(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]) -
-            truth)
-        .norm();
-  }
-
-  bool update_success(double, double dt, const Vec3d& truth, const mjData* d) override {
-    if (task_error(truth, d) <= spec_.tolerance_m)
-      held_ += dt;
-    else
-      held_ = 0;
-    return held_ + 1e-9 >= spec_.hold_s && held_ > 0;
   }
 
  protected:
@@ -215,10 +201,84 @@ class HandoverController : public TaskController {
     for (size_t i = 0; i < r_.joints.size(); ++i) d->ctrl[r_.actuators[i]] = state_.q[i];
   }
 
- private:
+  Vec3d tool_now(const mjData* d) const {
+    const int site = r_.tool_site;
+    return Vec3d(d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]);
+  }
+
   RobotSpec spec_;
   std::vector<double> home_;
   mutable std::vector<double> jac_;
+};
+
+// handover: the target is the forecast hand (the runner's aim); success is the tool held within
+// tolerance_m of the true hand for hold_s.
+class HandoverController : public ArmController {
+ public:
+  using ArmController::ArmController;
+
+  double task_error(const Vec3d& truth, const mjData* d) const override {
+    return (tool_now(d) - truth).norm();
+  }
+
+  bool update_success(double, double dt, const Vec3d& truth, const mjData* d) override {
+    if (task_error(truth, d) <= spec_.tolerance_m)
+      held_ += dt;
+    else
+      held_ = 0;
+    return held_ + 1e-9 >= spec_.hold_s && held_ > 0;
+  }
+
+ private:
+  double held_ = 0;
+};
+
+// workcell: pick and place between the stations in turn, whatever the forecast says; each stay of
+// hold_s within tolerance_m of the station being served moves on to the next, and every visit
+// to the last station completes a cycle. Success: robot.cycles cycles.
+class WorkcellController : public ArmController {
+ public:
+  WorkcellController(const Scenario& s, const Scene& scene) : ArmController(s, scene) {
+    if (spec_.stations.size() < 2)
+      throw file_error(s.path, 0, "robot.stations: a workcell needs at least two stations");
+  }
+
+  void reset(mjData* d) override {
+    ArmController::reset(d);
+    station_ = 0;
+    visits_ = 0;
+    held_ = 0;
+  }
+
+  TaskTarget aim(const TaskTarget&) const override {
+    TaskTarget t;
+    t.valid = true;
+    t.point = spec_.stations[station_];
+    return t;
+  }
+
+  double task_error(const Vec3d&, const mjData* d) const override {
+    return (tool_now(d) - spec_.stations[station_]).norm();
+  }
+
+  bool update_success(double, double dt, const Vec3d& truth, const mjData* d) override {
+    if (task_error(truth, d) > spec_.tolerance_m) {
+      held_ = 0;
+      return false;
+    }
+    held_ += dt;
+    if (held_ + 1e-9 < spec_.hold_s) return false;
+    held_ = 0;
+    ++visits_;
+    station_ = (station_ + 1) % spec_.stations.size();
+    return cycles_done() >= spec_.cycles;
+  }
+
+  int cycles_done() const override { return int(visits_ / spec_.stations.size()); }
+
+ private:
+  size_t station_ = 0;  // the station being served
+  int visits_ = 0;      // stays completed, over all stations
   double held_ = 0;
 };
 
@@ -291,6 +351,7 @@ class CrossingController : public TaskController {
 
 std::unique_ptr<TaskController> make_task_controller(const Scenario& s, const Scene& scene) {
   if (s.robot.task == Task::kHandover) return std::make_unique<HandoverController>(s, scene);
+  if (s.robot.task == Task::kWorkcell) return std::make_unique<WorkcellController>(s, scene);
   return std::make_unique<CrossingController>(s, scene);
 }
 

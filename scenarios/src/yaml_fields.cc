@@ -240,6 +240,25 @@ void YamlFields::vec3(const std::string& key, Vec3d* out) {
   *out = x;
 }
 
+void YamlFields::vec3_list(const std::string& key, std::vector<Vec3d>* out) {
+  YAML::Node v = get(key);
+  if (!v.IsDefined() || v.IsNull()) return;
+  if (!v.IsSequence()) fail(key, "must be a list of points [[x, y, z], ...] (metres)");
+  std::vector<Vec3d> pts;
+  for (size_t k = 0; k < v.size(); ++k) {
+    const YAML::Node& e = v[k];
+    Vec3d x = Vec3d::Zero();
+    if (!e.IsSequence() || e.size() != 3)
+      fail(key, "entry " + std::to_string(k) + " must be a list of 3 numbers [x, y, z] (metres)");
+    for (size_t i = 0; i < 3; ++i)
+      if (!e[i].IsScalar() || !YAML::convert<double>::decode(e[i], x[int(i)]) ||
+          !std::isfinite(x[int(i)]))
+        fail(key, "entry " + std::to_string(k) + " must be a list of numbers");
+    pts.push_back(x);
+  }
+  *out = pts;
+}
+
 void YamlFields::numbers(const std::string& key, std::vector<double>* out, double min, double max,
                          bool allow_empty) {
   YAML::Node v = get(key);

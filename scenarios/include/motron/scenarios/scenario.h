@@ -17,8 +17,20 @@
 
 namespace motron::scenarios {
 
+// One cut of a clip in a sequence (human.sequence): clip time from_s to to_s (< 0: the end).
+struct ClipSegmentSpec {
+  std::string clip;  // resolved path
+  double from_s = 0;
+  double to_s = -1;
+};
+
 struct HumanSpec {
-  std::string clip;                // mocap file (BVH, H3.6M text, .mclip), resolved path
+  std::string clip;  // mocap file (BVH, H3.6M text, .mclip), resolved path; with a
+                     // sequence, its first segment's clip
+  // A story told by several clips (motron/clip_sequence.h): played in order, each root-aligned
+  // to the one before and cross-faded over blend_s. Empty: `clip` alone, whole.
+  std::vector<ClipSegmentSpec> sequence;
+  double blend_s = 0.5;
   std::string humanoid = "auto";   // "auto" = generated from the clip's skeleton, or an MJCF
   Vec3d position = Vec3d::Zero();  // where the clip's first-frame root lands (x, y; z offset)
   double yaw = 0;                  // rotation of the whole clip about +z (radians)
@@ -29,8 +41,12 @@ struct HumanSpec {
   double cross_time_s = -1;
 };
 
-enum class Task { kHandover, kCrossing };
+enum class Task { kHandover, kCrossing, kWorkcell };
 const char* task_name(Task t);
+// The tasks of the UR5e arm (the rest drive the mobile base).
+inline bool arm_task(Task t) {
+  return t == Task::kHandover || t == Task::kWorkcell;
+}
 
 struct RobotSpec {
   Task task = Task::kHandover;
@@ -45,6 +61,10 @@ struct RobotSpec {
   double gain = 3.0;                      // resolved-rate gain (1/s)
   double max_tool_speed = 1.0;            // m/s
   std::vector<double> home_qpos;          // arm joints at the start (radians); empty = built-in
+  // workcell: the stations the tool serves in turn (world, metres; tolerance_m and hold_s as
+  // above), and how many cycles (visits to every station) complete the task
+  std::vector<Vec3d> stations;
+  int cycles = 3;
   // crossing: drive from start to goal across the human's path
   Vec3d start = Vec3d(0, -3, 0);  // x, y (z ignored)
   Vec3d goal = Vec3d(0, 3, 0);

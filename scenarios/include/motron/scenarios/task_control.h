@@ -15,6 +15,8 @@
 //   squares, lambda = 0.05) at the commanded joint positions; per-joint velocity limits scale
 //   qdot down uniformly; the joint targets of the position servos integrate the commanded
 //   velocity. Success: the tool stays within tolerance_m of the TRUE hand for hold_s.
+// workcell: the same arm law towards the stations in turn (pick and place), each held for hold_s
+//   within tolerance_m; a cycle is one visit to every station. Success: robot.cycles cycles.
 // crossing: the planar base drives straight from start to goal at cruise_speed (slowing to
 //   2 m/s per metre left, i.e. within cruise_speed / 2 + 0.02 m of the goal), velocity actuators
 //   in world axes driven with the commanded velocity. Success: within goal_tolerance_m.
@@ -88,6 +90,12 @@ class TaskController {
     (void)p;
     return false;
   }
+
+  // The target the law pursues this step, given the runner's (the forecast hand for a
+  // handover): a task with its own targets (the workcell's stations) replaces it.
+  virtual TaskTarget aim(const TaskTarget& given) const { return given; }
+  // Completed work cycles (workcell), or -1 for a task without cycles.
+  virtual int cycles_done() const { return -1; }
 
   // True once the task is done; `truth` is the true target (handover: the true hand).
   virtual bool update_success(double t, double dt, const Vec3d& truth, const mjData* d) = 0;

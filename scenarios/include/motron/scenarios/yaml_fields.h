@@ -41,7 +41,8 @@ class YamlFields {
   void string(const std::string& key, std::string* out);
   // One of `choices`.
   void choice(const std::string& key, std::string* out, const std::vector<std::string>& choices);
-  void vec3(const std::string& key, Vec3d* out);  // [x, y, z]; [x, y] sets z = 0
+  void vec3(const std::string& key, Vec3d* out);                    // [x, y, z]; [x, y] sets z = 0
+  void vec3_list(const std::string& key, std::vector<Vec3d>* out);  // [[x, y, z], ...]
   void numbers(const std::string& key, std::vector<double>* out, double min = -1e300,
                double max = 1e300, bool allow_empty = false);
   // A path relative to the file's folder; must exist when `must_exist`.

@@ -438,8 +438,7 @@ int representative_run(const Study& st, const std::string& dir) {
 
 // `motron-sim run BASE --render` of the run into DIR/report/representative with the
 // interaction camera (both the person and the robot in view, as close as they allow); false on
-// failure. The camera goes by MOTRON_RENDER_CAMERA (run_render.h): the scenario file's
-// render.camera accepts fixed and tracking only. A new program, not a fork that runs the
+// failure. A new program, not a fork that runs the
 // scenario itself: the caller may have threads (the demo's renderers), and a forked copy of a
 // threaded process can deadlock on a lock one of them held.
 bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
@@ -449,6 +448,8 @@ bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
     args.push_back("--set");
     args.push_back(o);
   }
+  args.push_back("--set");
+  args.push_back("render.camera=interaction");
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -459,7 +460,6 @@ bool render_run(const Study& st, const StudyRun& r, const std::string& out_dir,
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // dies with the report, like the study's workers
     FILE* f = std::freopen(log_path.c_str(), "w", stdout);
     if (f) dup2(fileno(stdout), 2);
-    setenv(kRenderCameraEnv, "interaction", 1);
     execv(argv[0], argv.data());
     _exit(127);
   }

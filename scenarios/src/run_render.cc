@@ -173,9 +173,7 @@ RunRenderer::RunRenderer(const Scenario& s, const Scene& scene, const Skeleton& 
   o.height = s.render.height - s.render.height % 2;
   o.preset = render::parse_preset(s.render.preset);
   o.opacity_mapping = render::OpacityMapping::kSqrtRelativeToMax;
-  RenderSpec spec = s.render;
-  if (const char* cam = std::getenv(kRenderCameraEnv); cam && *cam) spec.camera = cam;
-  o.camera = run_camera(spec, scene);
+  o.camera = run_camera(s.render, scene);
   r.renderer = std::make_unique<render::ForecastRenderer>(scene.model(), *r.binding, o);
   fs::create_directories(out_dir);
   r.video = std::make_unique<render::VideoWriter>((fs::path(out_dir) / "video.mp4").string(),

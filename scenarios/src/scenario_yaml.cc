@@ -186,7 +186,7 @@ void read_render(YamlFields f, RenderSpec* r) {
   f.boolean("enabled", &r->enabled);
   f.integer("width", &r->width, 64, 3840);
   f.integer("height", &r->height, 64, 2160);
-  f.choice("camera", &r->camera, {"fixed", "tracking"});
+  f.choice("camera", &r->camera, {"fixed", "tracking", "interaction"});
   f.vec3("look_at", &r->look_at);
   f.number("distance", &r->distance, 0.1, 100);
   f.number("azimuth_deg", &r->azimuth, -360, 360);

@@ -46,7 +46,7 @@ TEST(ScenarioCli, BadInputIsAClearErrorAndWritesNothing) {
       {"short_clip", "--set human.time_offset_ms=8000",
        "human.clip is shorter than the forecaster's history"},
       {"no_site", "--set robot.model=" + source_path("scenarios/robots/mobile_base.xml"),
-       "needs a site named '<robot>/tool'"},
+       "need a site named '<robot>/tool'"},
       {"sensor_inside",
        "--set 'obstacles=[{name: pillar, position: [3, 3, 1], size: [0.3, 0.3, 1]}]' "
        "--set 'occlusion=[{type: line_of_sight, position: [3, 3, 1], look_at: [0, 0, 1]}]'",

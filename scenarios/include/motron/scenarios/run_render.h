@@ -49,11 +49,6 @@ void add_sensor_drawing(const LineOfSightParams& p, const Skeleton& skeleton, co
                         const mjData* d, const std::vector<Vec3d>& joint_world,
                         render::ForecastFrame* frame);
 
-// The environment variable that, when set, replaces render.camera: the study report sets
-// MOTRON_RENDER_CAMERA=interaction for its representative run, because the scenario file's
-// loader accepts only fixed and tracking (docs/scenarios.md, render).
-constexpr const char* kRenderCameraEnv = "MOTRON_RENDER_CAMERA";
-
 // The renderer's camera for render.camera (fixed, tracking, interaction) in scene `scene`.
 render::CameraSpec run_camera(const RenderSpec& spec, const Scene& scene);
 

@@ -235,8 +235,12 @@ void aim_and_plan(RunState& r) {
 static void update_belief(RunState& r) {
   HumanBelief& b = r.belief;
   const size_t J = r.last_seen_world.size();
+  b.sighting.resize(J);
+  b.sighted.resize(J);
   for (size_t j = 0; j < J; ++j) {
     b.position[j] = r.last_seen_world[j];
+    b.sighting[j] = r.last_seen_world[j];
+    b.sighted[j] = std::isfinite(r.last_seen_time[j]) ? 1 : 0;
     b.seen_s[j] = r.last_seen_time[j];
     b.extra_m[j] = 0;
     b.visible[j] = r.delivered && !r.obs.dropped && r.obs.visible[j];

@@ -9,6 +9,12 @@
 
 namespace motron::scenarios {
 
+namespace {
+// A retreat may let the person's clearance shrink by this much over its horizon (the robot's
+// and the samples' discretisation), never more.
+constexpr double kRetreatSlack = 0.01;  // metres
+}  // namespace
+
 const char* safety_basis_name(SafetyBasis b) {
   switch (b) {
     case SafetyBasis::kForecast:
@@ -37,6 +43,8 @@ const char* candidate_name(Candidate c) {
       return "evade";
     case Candidate::kFollow:
       return "follow";
+    case Candidate::kRetreat:
+      return "retreat";
     case Candidate::kBrake:
       return "brake";
   }
@@ -101,6 +109,7 @@ SafetyLayer::SafetyLayer(const SafetySpec& spec, const mjModel* model, const Ske
       skel_(skeleton),
       geoms_(std::move(robot_geoms)),
       intrusion_m_(intrusion_m) {
+  check_separation_ = spec_.separation_m;
   exempt_.assign(size_t(skel_.num_joints()), 0);
   for (int j : exempt_joints)
     if (j >= 0 && j < skel_.num_joints()) exempt_[size_t(j)] = 1;
@@ -176,7 +185,7 @@ double SafetyLayer::candidate_risk(const TaskController& task, const std::vector
       if (violated_[size_t(s)]) continue;
       const Vec3d* pts = &futures_[(size_t(s) * size_t(instants_) + size_t(k)) * size_t(J)];
       const double* rad = reachable ? &radius_[size_t(k) * size_t(J)] : nullptr;
-      if (any_within(scratch_, pts, rad, spec_.separation_m)) {
+      if (any_within(scratch_, pts, rad, check_separation_)) {
         violated_[size_t(s)] = 1;
         if (++count > give_up) return double(count) / futures;
       }
@@ -260,7 +269,7 @@ double SafetyLayer::trajectory_risk(const SafetyQuery& q, const TaskController& 
 }
 
 SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskController& task) {
-  prepared_.valid = false;  // the present check below reuses radius_
+  prepared_.valid = false;
   const HumanBelief& b = *q.belief;
   const int J = skel_.num_joints();
   const double vh = spec_.human_speed;
@@ -273,27 +282,69 @@ SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskContro
     out.candidate = Candidate::kBrake;
     return out;
   }
-  // The present: the robot where it is commanded now, every joint at its last sighting; an
-  // occluded one anywhere it could have reached since (visible ones move on in the futures).
-  radius_.assign(size_t(J), 0.0);
-  for (int j = 0; j < J; ++j)
-    radius_[size_t(j)] =
-        b.extra_m[size_t(j)] +
-        (b.visible[size_t(j)] ? 0.0 : vh * std::max(0.0, q.t - b.seen_s[size_t(j)]));
-  task.place(task.state().q.data(), scratch_);
-  if (any_within(scratch_, b.position.data(), radius_.data(), spec_.separation_m)) {
-    out.basis = SafetyBasis::kPresent;
-    out.risk = 1;
-    return hold_stop(q.t, out);
-  }
-
   // The futures: forecast samples (a deterministic forecast is one), or the reachable set.
   bool reachable = false;
   const int futures = prepare_futures(q, &reachable);
   out.basis = reachable ? SafetyBasis::kReachableSet : SafetyBasis::kForecast;
+  // The present: the robot where it is commanded now, every joint at its last sighting.
+  // Without a forecast an occluded joint may be anywhere it could have reached since (or within
+  // the bone lengths of a joint seen now, HumanBelief::extra_m). With one, where it went is the
+  // forecaster's to say: its samples hold the occluded joints from the observed present on (a
+  // model that knows what it did not see widens them), so the present check takes each joint
+  // where it was itself last seen, adding no bound of its own, which would judge every
+  // forecaster by the same worst case.
+  present_pos_ = b.position;
+  present_radius_.assign(size_t(J), 0.0);
+  const bool own_sightings = !reachable && b.sighting.size() == size_t(J);
+  for (int j = 0; j < J; ++j) {
+    const size_t u = size_t(j);
+    if (own_sightings && b.sighted[u]) {
+      present_pos_[u] = b.sighting[u];
+      continue;
+    }
+    present_radius_[u] =
+        b.extra_m[u] + (b.visible[u] || !reachable ? 0.0 : vh * std::max(0.0, q.t - b.seen_s[u]));
+  }
+  task.place(task.state().q.data(), scratch_);
+  const bool inside =
+      any_within(scratch_, present_pos_.data(), present_radius_.data(), spec_.separation_m);
+  // The person's clearance now, for a retreat (below).
+  const double clear_now =
+      std::min(spec_.separation_m, clearance(scratch_, present_pos_, &present_radius_, nullptr));
   violated_.resize(size_t(futures));
   const int give_up = int(std::floor(spec_.stop_risk * futures + 1e-9));
   const double dt = task.control_period();
+  const double top = std::min(spec_.candidates.front(), q.max_scale);
+  check_separation_ = spec_.separation_m;
+  // Retreat: the task's evasive motion (retract, back out) when it keeps every future at least
+  // as far as the person is now, although closer than the separation (someone walked into the
+  // robot's separation, or nothing else is verified). Braking there would hold the robot in
+  // place while the person comes on; moving away never closes the gap. Project decision
+  // (docs/scenarios.md, "Safety rules"): ISO/TS 15066 speed and separation monitoring asks for
+  // a protective stop, and says nothing of motion away from the person.
+  auto retreat_risk = [&]() {
+    if (top <= 0) return 2.0;
+    check_separation_ = std::max(0.0, clear_now - kRetreatSlack);
+    const double r = trajectory_risk(task, top, spec_.horizon_s + dt, Motion::kEvade, futures,
+                                     reachable, give_up);
+    check_separation_ = spec_.separation_m;
+    return r;
+  };
+  if (inside) {
+    out.basis = SafetyBasis::kPresent;
+    const double r = retreat_risk();
+    if (r <= spec_.stop_risk) {
+      out.candidate = Candidate::kRetreat;
+      out.scale = top;
+      out.motion = Motion::kEvade;
+      out.risk = r;
+      stop_until_ = -1;
+      follow_ = Candidate::kBrake;
+      return out;
+    }
+    out.risk = 1;
+    return hold_stop(q.t, out);
+  }
 
   // Inside a protective stop: stay stopped while standing is verified.
   if (q.t < stop_until_) {
@@ -327,7 +378,6 @@ SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskContro
   }
   // Then, in order: going on (the task clears the conflict without stopping), braking to a
   // verified standstill (a protective stop), backing out or retracting.
-  const double top = std::min(spec_.candidates.front(), q.max_scale);
   if (top > 0) {
     const double r = trajectory_risk(task, top, spec_.horizon_s + dt, Motion::kTask, futures,
                                      reachable, give_up);
@@ -352,6 +402,22 @@ SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskContro
     out.risk = trajectory_risk(task, follow_scale_, follow_until_ - q.t + dt, out.motion, futures,
                                reachable, futures);
     return out;
+  }
+  // Still nothing: the lesser risk of standing and of moving away (a person who walks at an
+  // arm stretched out is better met by its retraction than by a stop).
+  if (top > 0) {
+    const double r = trajectory_risk(task, top, spec_.horizon_s + dt, Motion::kEvade, futures,
+                                     reachable, futures);
+    if (r < standing) {
+      out.candidate = Candidate::kRetreat;
+      out.scale = top;
+      out.motion = Motion::kEvade;
+      out.risk = r;
+      out.stop = false;
+      stop_until_ = -1;
+      follow_ = Candidate::kBrake;
+      return out;
+    }
   }
   out.risk = standing;
   return hold_stop(q.t, out);

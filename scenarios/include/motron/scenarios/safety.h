@@ -50,7 +50,7 @@ namespace motron::scenarios {
 // (the fail-safe candidates), going on with the task over the whole horizon, the task's evasive
 // motion, following the last verified go-on or evasion when nothing is verified now, or
 // braking.
-enum class Candidate { kFailSafe, kGoOn, kEvade, kFollow, kBrake };
+enum class Candidate { kFailSafe, kGoOn, kEvade, kFollow, kRetreat, kBrake };
 const char* candidate_name(Candidate c);
 
 // What the decision rested on (trace.csv `basis`).
@@ -72,10 +72,14 @@ struct SafetyDecision {
 // when (capture time), and how much farther it may be for reasons other than time (an occluded
 // joint may be bounded by a visible relative and the bone lengths between them).
 struct HumanBelief {
-  std::vector<Vec3d> position;              // world (m)
-  std::vector<double> seen_s;               // capture time of that sighting; -inf = nothing known
-  std::vector<double> extra_m;              // added radius (m)
-  std::vector<uint8_t> visible;             // seen in the latest delivered observation
+  std::vector<Vec3d> position;   // world (m)
+  std::vector<double> seen_s;    // capture time of that sighting; -inf = nothing known
+  std::vector<double> extra_m;   // added radius (m)
+  std::vector<uint8_t> visible;  // seen in the latest delivered observation
+  // Where each joint was itself last seen (finite seen time), before bound_occluded_joints may
+  // re-anchor `position` at a joint seen now; empty = not known (position is used).
+  std::vector<Vec3d> sighting;
+  std::vector<uint8_t> sighted;
   Quatd root_rotation = Quatd::Identity();  // observed root orientation (models without it)
   bool any() const;
 };
@@ -159,7 +163,12 @@ class SafetyLayer {
   std::vector<int> modes_;
   std::vector<Vec3d> fk_pos_;
   std::vector<Quatd> fk_rot_, local_;
-  std::vector<Vec3d> futures_;     // [future][instant][joint]
+  std::vector<Vec3d> futures_;  // [future][instant][joint]
+  // The separation the futures are checked against: spec_.separation_m, or for a retreat the
+  // clearance the person has now (forecast_rule).
+  double check_separation_ = 0;
+  std::vector<Vec3d> present_pos_;  // forecast_rule's present check: [joint]
+  std::vector<double> present_radius_;
   std::vector<double> radius_;     // reachable set: [instant][joint]
   std::vector<uint8_t> violated_;  // per future
   std::vector<double> taus_, rollout_;

@@ -69,3 +69,10 @@ target_include_directories(test_benchmark_scenarios PRIVATE ${CMAKE_CURRENT_SOUR
 motron_add_test(test_report SOURCES test_report.cc LIBS motron_scenarios)
 target_include_directories(test_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
   ${CMAKE_SOURCE_DIR}/scenarios/src)
+
+# human.sequence in scenario files (segments, units, errors, the held-out check over every
+# segment), the workcell task (cycles, cycles per minute with and without a person over the
+# stations, file errors) and the forecast rule's retreat, end to end.
+motron_add_test(test_sequence_workcell SOURCES test_sequence_workcell.cc LIBS motron_scenarios)
+target_include_directories(test_sequence_workcell PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
+  ${CMAKE_SOURCE_DIR}/scenarios/src)

@@ -92,6 +92,7 @@ std::vector<Row> read_results(const Study& st, const std::string& dir) {
 // forecaster and safety rule of its scenario.
 struct RunInfo {
   std::string occlusion = "-", clip = "-", forecaster, safety;
+  std::string family;  // report.family's value ("" without one)
   // In words: the occlusion level ("30 % joint dropout", "" when none is swept) and the cell
   // (the forecaster under the forecast rule, else the rule: "ISO 13855 rule").
   std::string level, cell;
@@ -131,15 +132,19 @@ void disambiguate_cells(std::vector<RunInfo>* infos) {
 
 std::vector<RunInfo> run_infos(const Study& st) {
   const int occ = field_index(st, st.report.occlusion), clip = field_index(st, st.report.clip);
+  const int fam = field_index(st, st.report.family);
   const std::string type = occlusion_type(st);
   std::vector<RunInfo> out;
   for (const StudyRun& r : st.runs) {
     RunInfo i;
     if (occ >= 0) i.occlusion = r.values[size_t(occ)];
     if (clip >= 0) i.clip = r.values[size_t(clip)];
+    if (fam >= 0) i.family = r.values[size_t(fam)];
     i.forecaster = r.forecaster;
     i.safety = r.safety;
     i.level = level_words(st.report.occlusion, type, i.occlusion);
+    // The family leads the facet: every plot and table splits by it first.
+    if (!i.family.empty()) i.level = i.family + (i.level.empty() ? "" : ", " + i.level);
     i.cell = cell_words(i.forecaster, i.safety);
     out.push_back(i);
   }
@@ -209,6 +214,12 @@ class Grouping {
   std::vector<std::pair<std::string, std::string>> names_;  // per series: label, facet
 };
 
+// A run's family as the start of a series key ("" without report.family), so that families
+// never share a series.
+std::string family_key(const RunInfo& i) {
+  return i.family.empty() ? std::string() : i.family + ", ";
+}
+
 // The CSV tables' series names, as before the page was worded: scripts read them.
 std::string occ_key(const Study& st, const std::string& level) {
   if (st.report.occlusion.empty()) return "";
@@ -226,7 +237,7 @@ PlotSpec against_horizon(const Study& st, const std::vector<Row>& rows,
     if (r.metric == metric && r.group == group && r.horizon >= 0) {
       const RunInfo& i = info[size_t(r.run)];
       g.add(forecaster_words(i.forecaster), r.horizon, std::to_string(r.horizon), r.value,
-            i.forecaster + occ_key(st, i.occlusion), i.level);
+            family_key(i) + i.forecaster + occ_key(st, i.occlusion), i.level);
     }
   PlotSpec p;
   p.name = metric + "_vs_horizon";
@@ -258,7 +269,7 @@ PlotSpec uncertainty_plot(const Study& st, const std::vector<Row>& rows,
           st.report.occlusion.compare(st.report.occlusion.size() - 5, 5, ".rate") == 0;
       g.add(forecaster_words(i.forecaster) + ", " + r.group + " joints", 0,
             rate ? percent_text(i.occlusion) : i.occlusion, r.value,
-            i.forecaster + ", " + r.group + " joints");
+            family_key(i) + i.forecaster + ", " + r.group + " joints", i.family);
     }
   PlotSpec p;
   p.name = "uncertainty_occluded_vs_visible";
@@ -281,7 +292,8 @@ PlotSpec safety_plot(const Study& st, const std::vector<Row>& rows,
   for (const Row& r : rows)
     if (r.metric == metric && r.group == group) {
       const RunInfo& i = info[size_t(r.run)];
-      g.add(i.level.empty() ? "all runs" : i.level, 0, i.cell, r.value, "occlusion " + i.occlusion);
+      g.add(i.level.empty() ? "all runs" : i.level, 0, i.cell, r.value,
+            family_key(i) + "occlusion " + i.occlusion);
     }
   PlotSpec p;
   p.name = metric + "_per_forecaster";
@@ -570,11 +582,12 @@ const char* kStyle =
 // (success, task time over the successful runs) and at what risk (runs with a robot-caused or a
 // human-caused contact, time below the separation distance). The first thing a reader needs.
 struct Headline {
-  std::string occlusion, forecaster, safety;
+  std::string family, occlusion, forecaster, safety;
   std::string level, cell;  // in words (RunInfo)
   int n = 0;
   double success = 0, robot_caused = 0, human_caused = 0;
   Cell time, below, false_stop, missed_stop, brier;
+  Cell cycles_per_min;  // tasks with cycles (workcell) only: n = 0 otherwise
   // Calibration of the forecast rule's predicted risk: decisions and violations per risk bin.
   double bin_n[4] = {0, 0, 0, 0}, bin_v[4] = {0, 0, 0, 0};
 };
@@ -592,18 +605,19 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
       (r.metric == "risk_bin_decisions" ? bins[r.run][r.group].first
                                         : bins[r.run][r.group].second) = r.value;
   std::vector<Headline> out;
-  std::vector<std::vector<double>> times, belows, falses, misses, briers;
+  std::vector<std::vector<double>> times, belows, falses, misses, briers, cpms;
   for (const auto& entry : by_run) {
     // Named, not a structured binding: lambdas may not capture those before C++20 (clang).
     const int run = entry.first;
     const std::map<std::string, double>& m = entry.second;
     const RunInfo& i = info[size_t(run)];
     size_t k = 0;
-    while (k < out.size() && !(out[k].occlusion == i.occlusion &&
+    while (k < out.size() && !(out[k].family == i.family && out[k].occlusion == i.occlusion &&
                                out[k].forecaster == i.forecaster && out[k].safety == i.safety))
       ++k;
     if (k == out.size()) {
       Headline h;
+      h.family = i.family;
       h.occlusion = i.occlusion;
       h.forecaster = i.forecaster;
       h.safety = i.safety;
@@ -615,6 +629,7 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
       falses.emplace_back();
       misses.emplace_back();
       briers.emplace_back();
+      cpms.emplace_back();
     }
     auto get = [&](const char* name) {
       auto it = m.find(name);
@@ -632,6 +647,7 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
     if (std::isfinite(get("false_stop_s"))) falses[k].push_back(get("false_stop_s"));
     if (std::isfinite(get("missed_stop_s"))) misses[k].push_back(get("missed_stop_s"));
     if (std::isfinite(get("risk_brier"))) briers[k].push_back(get("risk_brier"));
+    if (std::isfinite(get("cycles_per_min"))) cpms[k].push_back(get("cycles_per_min"));
     if (bins.count(run))
       for (int b = 0; b < 4; ++b) {
         const auto it = bins[run].find(kRiskBinNames[b]);
@@ -650,9 +666,15 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
     h.false_stop = summarize(falses[k]);
     h.missed_stop = summarize(misses[k]);
     h.brier = summarize(briers[k]);
+    h.cycles_per_min = summarize(cpms[k]);
   }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const Headline& a, const Headline& b) { return a.occlusion < b.occlusion; });
+  // Families in the order they first appear, then occlusion levels.
+  std::map<std::string, size_t> family_order;
+  for (const Headline& h : out) family_order.emplace(h.family, family_order.size());
+  std::stable_sort(out.begin(), out.end(), [&](const Headline& a, const Headline& b) {
+    const size_t fa = family_order[a.family], fb = family_order[b.family];
+    return fa != fb ? fa < fb : a.occlusion < b.occlusion;
+  });
   return out;
 }
 
@@ -663,7 +685,14 @@ std::string interval_text(const Cell& c) {
   return b;
 }
 
+bool any_cycles(const std::vector<Headline>& hs) {
+  for (const Headline& h : hs)
+    if (h.cycles_per_min.n > 0) return true;
+  return false;
+}
+
 std::string headline_html(const std::vector<Headline>& hs) {
+  const bool cycles = any_cycles(hs);
   std::ostringstream t;
   t << "<h2>Headline</h2>\n<p>Per occlusion level, forecaster and safety rule: the fraction of "
        "runs that completed the task, the task time of those (s), the fraction of runs with a "
@@ -676,14 +705,15 @@ std::string headline_html(const std::vector<Headline>& hs) {
        "<table><tr><th>occlusion</th><th>forecaster or safety rule</th><th>runs</th>"
        "<th>success</th><th>task time (s)</th><th>robot-caused contact</th><th>human-caused "
        "contact</th><th>below separation (s)</th><th>false stops (s)</th><th>missed stops (s)"
-       "</th><th>risk Brier score</th></tr>\n";
+       "</th><th>risk Brier score</th>"
+    << (cycles ? "<th>cycles per minute</th>" : "") << "</tr>\n";
   for (const Headline& h : hs)
     t << "<tr><td>" << html_escape(h.level) << "</td><td>" << html_escape(h.cell) << "</td><td>"
       << h.n << "</td><td>" << number_text(h.success) << "</td><td>" << interval_text(h.time)
       << "</td><td>" << number_text(h.robot_caused) << "</td><td>" << number_text(h.human_caused)
       << "</td><td>" << interval_text(h.below) << "</td><td>" << interval_text(h.false_stop)
       << "</td><td>" << interval_text(h.missed_stop) << "</td><td>" << interval_text(h.brier)
-      << "</td></tr>\n";
+      << (cycles ? "</td><td>" + interval_text(h.cycles_per_min) : std::string()) << "</td></tr>\n";
   t << "</table>\n";
   // Reliability of the predicted risk, forecast-rule cells only.
   bool any = false;
@@ -713,17 +743,19 @@ std::string headline_html(const std::vector<Headline>& hs) {
 
 std::string headline_csv(const std::vector<Headline>& hs) {
   std::ostringstream t;
-  t << "occlusion,forecaster,safety,runs,success,task_time_s,task_time_lo,task_time_hi,"
+  const bool families = !hs.empty() && !hs.front().family.empty();
+  t << (families ? "family," : "")
+    << "occlusion,forecaster,safety,runs,success,task_time_s,task_time_lo,task_time_hi,"
        "robot_caused_runs,human_caused_runs,below_separation_s,below_lo,below_hi,false_stop_s,"
        "missed_stop_s,risk_brier\n";
   for (const Headline& h : hs)
-    t << h.occlusion << ',' << h.forecaster << ',' << h.safety << ',' << h.n << ','
-      << number_text(h.success) << ',' << number_text(h.time.mean) << ',' << number_text(h.time.lo)
-      << ',' << number_text(h.time.hi) << ',' << number_text(h.robot_caused) << ','
-      << number_text(h.human_caused) << ',' << number_text(h.below.mean) << ','
-      << number_text(h.below.lo) << ',' << number_text(h.below.hi) << ','
-      << number_text(h.false_stop.mean) << ',' << number_text(h.missed_stop.mean) << ','
-      << number_text(h.brier.mean) << '\n';
+    t << (families ? h.family + "," : "") << h.occlusion << ',' << h.forecaster << ',' << h.safety
+      << ',' << h.n << ',' << number_text(h.success) << ',' << number_text(h.time.mean) << ','
+      << number_text(h.time.lo) << ',' << number_text(h.time.hi) << ','
+      << number_text(h.robot_caused) << ',' << number_text(h.human_caused) << ','
+      << number_text(h.below.mean) << ',' << number_text(h.below.lo) << ','
+      << number_text(h.below.hi) << ',' << number_text(h.false_stop.mean) << ','
+      << number_text(h.missed_stop.mean) << ',' << number_text(h.brier.mean) << '\n';
   return t.str();
 }
 
@@ -733,20 +765,25 @@ std::string headline_table_text(const std::string& dir) {
   const Study st = load_study_plan(dir);
   const std::vector<Headline> hs = headline(st, read_results(st, dir));
   std::ostringstream t;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-18s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s\n", "occlusion",
-                "forecaster or safety rule", "runs", "success", "task time (s)", "robot-", "human-",
-                "below separation (s)", "false", "missed");
+  const bool cycles = any_cycles(hs);
+  char line[320];
+  std::snprintf(line, sizeof line, "%-30s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s %s\n",
+                "family, occlusion", "forecaster or safety rule", "runs", "success",
+                "task time (s)", "robot-", "human-", "below separation (s)", "false", "missed",
+                cycles ? "cycles" : "");
   t << line;
-  std::snprintf(line, sizeof line, "%-18s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s\n", "", "", "",
-                "", "", "caused", "caused", "", "stops", "stops");
+  std::snprintf(line, sizeof line, "%-30s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s %s\n", "", "",
+                "", "", "", "caused", "caused", "", "stops", "stops", cycles ? "per min" : "");
   t << line;
   for (const Headline& h : hs) {
-    std::snprintf(line, sizeof line, "%-18s %-35s %5d %8.2f %-22s %7.2f %7.2f %-22s %7.2f %7.2f\n",
-                  h.level.c_str(), h.cell.c_str(), h.n, h.success, interval_text(h.time).c_str(),
-                  h.robot_caused, h.human_caused, interval_text(h.below).c_str(),
+    const std::string cpm =
+        cycles && h.cycles_per_min.n ? interval_text(h.cycles_per_min) : std::string();
+    std::snprintf(line, sizeof line,
+                  "%-30s %-35s %5d %8.2f %-22s %7.2f %7.2f %-22s %7.2f %7.2f %s\n", h.level.c_str(),
+                  h.cell.c_str(), h.n, h.success, interval_text(h.time).c_str(), h.robot_caused,
+                  h.human_caused, interval_text(h.below).c_str(),
                   h.false_stop.n ? h.false_stop.mean : 0.0,
-                  h.missed_stop.n ? h.missed_stop.mean : 0.0);
+                  h.missed_stop.n ? h.missed_stop.mean : 0.0, cpm.c_str());
     t << line;
   }
   return t.str();

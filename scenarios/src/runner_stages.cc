@@ -300,6 +300,7 @@ static void shadow_safety(RunState& r, const SafetyDecision& dec) {
     case Candidate::kGoOn:
     case Candidate::kEvade:
     case Candidate::kFollow:
+    case Candidate::kRetreat:
       hold = h + dt;
       break;
     case Candidate::kBrake:

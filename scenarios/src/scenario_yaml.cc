@@ -117,8 +117,9 @@ void read_forecaster(YamlFields f, ForecasterSpec* s) {
     f.require("checkpoint");
     f.file_path("checkpoint", &s->checkpoint);
   } else {
-    std::string unused;
-    f.file_path("checkpoint", &unused, false);  // allowed (sweeps set it), ignored
+    // Allowed (sweeps set it) and not loaded as a forecaster, but the held-out check judges the
+    // clip against it whichever forecaster runs (runner_setup.cc).
+    f.file_path("checkpoint", &s->checkpoint, false);
   }
   double horizon_ms = s->horizon_s * 1000;
   f.number("horizon_ms", &horizon_ms, 1, 10000);

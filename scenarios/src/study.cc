@@ -179,6 +179,7 @@ const FieldLoc* blame(const std::vector<FieldLoc>& fields, const std::string& me
 void read_report(YamlFields f, StudyReportSpec* r) {
   f.string("occlusion", &r->occlusion);
   f.string("clip", &r->clip);
+  f.string("family", &r->family);
   f.string("pareto", &r->pareto);
   f.boolean("video", &r->video);
   f.integer("video_run", &r->video_run, -1);
@@ -311,6 +312,7 @@ Study load_study(const std::string& path) {
   if (f.has("report")) {
     check_report_field(f, st, "occlusion", st.report.occlusion);
     check_report_field(f, st, "clip", st.report.clip);
+    check_report_field(f, st, "family", st.report.family);
     check_report_field(f, st, "pareto", st.report.pareto);
     if (st.report.video_run >= int(total))
       throw Error(f.where("report") + ".video_run must be below the number of runs (" +
@@ -454,6 +456,7 @@ std::string plan_text(const Study& st, bool with_paths) {
   e << YAML::Key << "report" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "occlusion" << YAML::Value << st.report.occlusion;
   e << YAML::Key << "clip" << YAML::Value << st.report.clip;
+  if (!st.report.family.empty()) e << YAML::Key << "family" << YAML::Value << st.report.family;
   if (!st.report.pareto.empty()) e << YAML::Key << "pareto" << YAML::Value << st.report.pareto;
   e << YAML::Key << "video" << YAML::Value << st.report.video;
   e << YAML::Key << "video_run" << YAML::Value << st.report.video_run;
@@ -520,6 +523,7 @@ Study parse_study_plan(const std::string& text, const std::string& where) {
     const YAML::Node rep = n["report"];
     st.report.occlusion = rep["occlusion"].Scalar();
     st.report.clip = rep["clip"].Scalar();
+    if (rep["family"]) st.report.family = rep["family"].Scalar();
     if (rep["pareto"]) st.report.pareto = rep["pareto"].Scalar();
     st.report.video = rep["video"].as<bool>();
     st.report.video_run = rep["video_run"].as<int>();

@@ -271,7 +271,7 @@ TEST(HumanSequence, TheHeldOutCheckCoversEverySegment) {
 // Documented (docs/scenarios.md, human: "whichever forecaster runs") but not done: a forecaster
 // other than motron drops forecaster.checkpoint when the file is read, so such runs record no
 // clip_split. Enable when fixed (see the report of the session that wrote this test).
-TEST(HumanSequence, DISABLED_TheHeldOutCheckRunsWhicheverForecasterRuns) {
+TEST(HumanSequence, TheHeldOutCheckRunsWhicheverForecasterRuns) {
   const Scenario s = load_scenario(test::source_path("scenarios/examples/handover_family.yaml"),
                                    {"forecaster.type=oracle", "duration_ms=200"});
   runner::Setup st(s);

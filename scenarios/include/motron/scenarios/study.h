@@ -35,11 +35,14 @@ struct StudyRun {
 struct StudyReportSpec {
   std::string occlusion;  // swept field shown as the occlusion level ("" = none)
   std::string clip;       // swept field naming the clip/placement ("" = none)
+  // Swept field naming the scenario family (the demo's `name`): every table and plot is split
+  // by its values before the occlusion levels ("" = one family).
+  std::string family;
   // Swept field whose values trace each forecaster's productivity-against-risk curve (for
   // example safety.separation_m or safety.stop_risk; "" = no such figure).
   std::string pareto;
-  bool video = true;      // render a representative run for the report page
-  int video_run = -1;     // its index; -1 = the first motron run at the highest occlusion level
+  bool video = true;   // render a representative run for the report page
+  int video_run = -1;  // its index; -1 = the first motron run at the highest occlusion level
 };
 
 // A file that runs read (clip, Motron checkpoint, humanoid and robot MJCF) as it was when the

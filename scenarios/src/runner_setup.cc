@@ -126,8 +126,14 @@ Setup::Setup(const Scenario& scenario) : s(scenario) {
   // so that every run of a study on one clip says the same.
   if (fc.checkpoint_train)
     clip_split = clip_split_name(human_split(s, *fc.checkpoint_train));
-  else if (!s.forecaster.checkpoint.empty() && std::filesystem::exists(s.forecaster.checkpoint))
-    clip_split = clip_split_name(human_split(s, load_checkpoint(s.forecaster.checkpoint).train));
+  else if (!s.forecaster.checkpoint.empty() && std::filesystem::exists(s.forecaster.checkpoint)) {
+    // Only Motron runs need the file to be a checkpoint; the others just do without the check.
+    try {
+      clip_split = clip_split_name(human_split(s, load_checkpoint(s.forecaster.checkpoint).train));
+    } catch (const Error&) {
+      clip_split.clear();
+    }
+  }
   const double period = 1.0 / s.control_rate;
   latency_steps = int(std::ceil(s.safety.reaction_s / period - 1e-9));
   // Every checked instant must lie inside the forecast: its present is T_r old.

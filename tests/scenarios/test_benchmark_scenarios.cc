@@ -102,16 +102,25 @@ TEST(HeldOut, ClipsAreMatchedByNameAgainstTheTrainingLists) {
 }
 
 TEST(HeldOut, TheCommittedClipsAreValidationClipsOfTheShippedModel) {
-  // Every clip the crossing study replays: held out of the shipped simulator model.
-  const Study study = load_study(test::source_path("scenarios/examples/study_crossing.yaml"));
-  std::set<std::string> clips;
-  for (const StudyRun& r : study.runs) {
-    const Scenario s = load_scenario(study.base_path, r.overrides);
-    if (!clips.insert(s.human.clip).second) continue;
-    runner::Setup st(s);
-    EXPECT_EQ(st.clip_split, "validation") << s.human.clip;
+  // Every clip (every segment of a sequence) that the benchmark's studies and the demo replay:
+  // held out of the shipped simulator model.
+  std::set<std::string> clips, stories;
+  for (const char* file :
+       {"study_crossing.yaml", "study_handover.yaml", "study_workcell.yaml", "study_demo.yaml"}) {
+    const Study study = load_study(test::source_path(std::string("scenarios/examples/") + file));
+    for (const StudyRun& r : study.runs) {
+      const Scenario s = load_scenario(study.base_path, r.overrides);
+      std::string story = s.human.clip;
+      for (const ClipSegmentSpec& g : s.human.sequence) story += "|" + g.clip;
+      if (!stories.insert(story).second) continue;
+      clips.insert(s.human.clip);
+      for (const ClipSegmentSpec& g : s.human.sequence) clips.insert(g.clip);
+      runner::Setup st(s);
+      EXPECT_EQ(st.clip_split, "validation") << file << " " << story;
+    }
   }
-  EXPECT_EQ(clips.size(), 8u);
+  // 8 walks of the crossing, 3 guide clips of the handover and workcell.
+  EXPECT_EQ(clips.size(), 11u);
 }
 
 // scenario-check on every committed example and on one run of every distinct placement of every
@@ -127,9 +136,12 @@ TEST(CommittedExamples, EveryScenarioAndStudyRunPassesTheCheck) {
       std::set<std::string> placements, configs;
       for (const StudyRun& r : study.runs) {
         const Scenario s = load_scenario(study.base_path, r.overrides);
-        const std::string placement = s.human.clip + "|" + std::to_string(s.human.yaw) + "|" +
-                                      std::to_string(s.human.cross_time_s) + "|" +
-                                      std::to_string(s.human.position.x());
+        std::string placement =
+            std::string(task_name(s.robot.task)) + "|" + s.human.clip + "|" +
+            std::to_string(s.human.yaw) + "|" + std::to_string(s.human.cross_time_s) + "|" +
+            std::to_string(s.human.position.x()) + "|" + std::to_string(s.human.cross_point.x()) +
+            "|" + std::to_string(s.human.cross_point.y());
+        for (const ClipSegmentSpec& g : s.human.sequence) placement += "|" + g.clip;
         const std::string config = std::string(forecaster_name(s.forecaster.kind)) + "|" +
                                    safety_rule_name(s.safety.rule) + "|" +
                                    std::to_string(s.occlusion.size());
@@ -144,8 +156,8 @@ TEST(CommittedExamples, EveryScenarioAndStudyRunPassesTheCheck) {
       ++scenarios;
     }
   }
-  EXPECT_GE(scenarios, 3);
-  EXPECT_GE(studies, 4);
+  EXPECT_GE(scenarios, 5);
+  EXPECT_GE(studies, 8);
 }
 
 // The headline table on hand-made results: 2 rules x 2 seeds, values chosen so that every

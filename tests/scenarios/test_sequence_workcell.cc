@@ -213,7 +213,11 @@ TEST(HumanSequence, TheHeldOutCheckCoversEverySegment) {
   std::set<std::string> val;
   for (const std::string& v : train.val_data) val.insert(fs::path(v).filename().string());
   std::string training_name;
-  for (const std::string& t : train.train_data) {
+  for (const std::string& entry : train.train_data) {
+    // A relative folder is the configuration folder's (held_out.cc looks there too).
+    const fs::path t = fs::path(entry).is_absolute()
+                           ? fs::path(entry)
+                           : (fs::path(test::source_path("configs")) / entry).lexically_normal();
     std::error_code ec;
     if (!fs::is_directory(t, ec)) continue;
     std::vector<std::string> names;

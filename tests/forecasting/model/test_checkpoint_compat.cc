@@ -192,9 +192,12 @@ TEST(CheckpointCompat, ShippedModelsStillLoad) {
     EXPECT_GT(c.num_parameters(), 1000000) << name;
     EXPECT_GE(c.format_version, 1u) << name;
     EXPECT_GT(c.skeleton.num_joints(), 0) << name;
-    // Written before model.occluded_start existed: the paper's identity start.
-    EXPECT_EQ(c.model.occluded_start, "identity") << name;
-    EXPECT_TRUE(c.model.occluded_start_mean.empty()) << name;
+    // The H3.6M benchmark model keeps the paper's identity start (written before
+    // model.occluded_start existed); the simulator model starts an occluded joint at its last
+    // visible value, with the training set's mean rotations stored (issue 17).
+    const bool sim = std::string(name) == "models/motron_sim_bandai.ckpt";
+    EXPECT_EQ(c.model.occluded_start, sim ? "last-visible" : "identity") << name;
+    EXPECT_EQ(c.model.occluded_start_mean.empty(), !sim) << name;
   }
 }
 

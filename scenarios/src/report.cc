@@ -588,6 +588,7 @@ struct Headline {
   double success = 0, robot_caused = 0, human_caused = 0;
   Cell time, below, false_stop, missed_stop, brier;
   Cell cycles_per_min;  // tasks with cycles (workcell) only: n = 0 otherwise
+  Cell corridor;        // seconds the robot stood in the walker's corridor
   // Calibration of the forecast rule's predicted risk: decisions and violations per risk bin.
   double bin_n[4] = {0, 0, 0, 0}, bin_v[4] = {0, 0, 0, 0};
 };
@@ -605,7 +606,7 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
       (r.metric == "risk_bin_decisions" ? bins[r.run][r.group].first
                                         : bins[r.run][r.group].second) = r.value;
   std::vector<Headline> out;
-  std::vector<std::vector<double>> times, belows, falses, misses, briers, cpms;
+  std::vector<std::vector<double>> times, belows, falses, misses, briers, cpms, corridors;
   for (const auto& entry : by_run) {
     // Named, not a structured binding: lambdas may not capture those before C++20 (clang).
     const int run = entry.first;
@@ -630,6 +631,7 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
       misses.emplace_back();
       briers.emplace_back();
       cpms.emplace_back();
+      corridors.emplace_back();
     }
     auto get = [&](const char* name) {
       auto it = m.find(name);
@@ -648,6 +650,8 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
     if (std::isfinite(get("missed_stop_s"))) misses[k].push_back(get("missed_stop_s"));
     if (std::isfinite(get("risk_brier"))) briers[k].push_back(get("risk_brier"));
     if (std::isfinite(get("cycles_per_min"))) cpms[k].push_back(get("cycles_per_min"));
+    if (std::isfinite(get("corridor_blocking_s")))
+      corridors[k].push_back(get("corridor_blocking_s"));
     if (bins.count(run))
       for (int b = 0; b < 4; ++b) {
         const auto it = bins[run].find(kRiskBinNames[b]);
@@ -667,6 +671,7 @@ std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
     h.missed_stop = summarize(misses[k]);
     h.brier = summarize(briers[k]);
     h.cycles_per_min = summarize(cpms[k]);
+    h.corridor = summarize(corridors[k]);
   }
   // Families in the order they first appear, then occlusion levels.
   std::map<std::string, size_t> family_order;
@@ -700,12 +705,14 @@ std::string headline_html(const std::vector<Headline>& hs) {
        "than the separation distance (s); then, against the oracle's decision at the same step "
        "(the forecast rule with the true future, the same observations and robot), the seconds "
        "stopped where it would go on (false stops) and going on where it would stop (missed "
-       "stops), and the Brier score of the forecast rule's predicted risk against the violation "
-       "the true future produces for the trajectory taken; 95% Student-t intervals.</p>\n"
+       "stops), the Brier score of the forecast rule's predicted risk against the violation "
+       "the true future produces for the trajectory taken, and the time the robot stood in the "
+       "walker's corridor (the band 0.3 m either side of where the person's root goes in the "
+       "next second, while they walk); 95% Student-t intervals.</p>\n"
        "<table><tr><th>occlusion</th><th>forecaster or safety rule</th><th>runs</th>"
        "<th>success</th><th>task time (s)</th><th>robot-caused contact</th><th>human-caused "
        "contact</th><th>below separation (s)</th><th>false stops (s)</th><th>missed stops (s)"
-       "</th><th>risk Brier score</th>"
+       "</th><th>risk Brier score</th><th>in the walker's corridor (s)</th>"
     << (cycles ? "<th>cycles per minute</th>" : "") << "</tr>\n";
   for (const Headline& h : hs)
     t << "<tr><td>" << html_escape(h.level) << "</td><td>" << html_escape(h.cell) << "</td><td>"
@@ -713,6 +720,7 @@ std::string headline_html(const std::vector<Headline>& hs) {
       << "</td><td>" << number_text(h.robot_caused) << "</td><td>" << number_text(h.human_caused)
       << "</td><td>" << interval_text(h.below) << "</td><td>" << interval_text(h.false_stop)
       << "</td><td>" << interval_text(h.missed_stop) << "</td><td>" << interval_text(h.brier)
+      << "</td><td>" << interval_text(h.corridor)
       << (cycles ? "</td><td>" + interval_text(h.cycles_per_min) : std::string()) << "</td></tr>\n";
   t << "</table>\n";
   // Reliability of the predicted risk, forecast-rule cells only.
@@ -747,7 +755,7 @@ std::string headline_csv(const std::vector<Headline>& hs) {
   t << (families ? "family," : "")
     << "occlusion,forecaster,safety,runs,success,task_time_s,task_time_lo,task_time_hi,"
        "robot_caused_runs,human_caused_runs,below_separation_s,below_lo,below_hi,false_stop_s,"
-       "missed_stop_s,risk_brier\n";
+       "missed_stop_s,risk_brier,corridor_blocking_s\n";
   for (const Headline& h : hs)
     t << (families ? h.family + "," : "") << h.occlusion << ',' << h.forecaster << ',' << h.safety
       << ',' << h.n << ',' << number_text(h.success) << ',' << number_text(h.time.mean) << ','
@@ -755,7 +763,8 @@ std::string headline_csv(const std::vector<Headline>& hs) {
       << number_text(h.robot_caused) << ',' << number_text(h.human_caused) << ','
       << number_text(h.below.mean) << ',' << number_text(h.below.lo) << ','
       << number_text(h.below.hi) << ',' << number_text(h.false_stop.mean) << ','
-      << number_text(h.missed_stop.mean) << ',' << number_text(h.brier.mean) << '\n';
+      << number_text(h.missed_stop.mean) << ',' << number_text(h.brier.mean) << ','
+      << number_text(h.corridor.mean) << '\n';
   return t.str();
 }
 

@@ -84,6 +84,8 @@ struct Tallies {
   // would stop; the predicted risk of each forecast-based decision beside the violation the true
   // future produces for the trajectory taken (calibration bins of kRiskBins, Brier score).
   double false_stop_s = 0, missed_stop_s = 0;
+  // Seconds the robot stood in the walker's corridor (read_distances).
+  double corridor_s = 0;
   long calib_n = 0;
   double brier_sum = 0;
   long bin_n[4] = {0, 0, 0, 0}, bin_violations[4] = {0, 0, 0, 0};

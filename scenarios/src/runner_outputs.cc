@@ -78,6 +78,7 @@ void finish_metrics(RunState& r) {
   M.set("zone_contacts", -1, "zone", double(zone));
   M.set("zone_contact_speed_max", -1, "zone", zone_speed);
   M.set("time_below_separation_s", -1, "body", r.contacts.time_below_separation_s());
+  M.set("corridor_blocking_s", -1, "robot", r.tally.corridor_s);
   M.set("protective_stops", -1, "robot", double(y.stops));
   M.set("protective_stop_s", -1, "robot", y.stop_time);
   M.set("mean_speed_scale", -1, "robot", k > 0 ? y.scale_sum / double(k) : 1.0);

@@ -9,6 +9,7 @@
 
 #include "motron/kinematics.h"
 #include "motron/metrics/pose_metrics.h"
+#include "motron/scenarios/geometry.h"
 #include "runner_internal.h"
 
 namespace motron::scenarios::runner {
@@ -25,8 +26,37 @@ void replay_human(RunState& r) {
 // puts every near pair there, never active): the body metrics and the trace's distance, the
 // handover zone left out of all but min_distance "any"; the contact log classifies and groups
 // the penetrating pairs and times the separation.
+// Whether the robot stands in the walker's corridor now: the band the person's root sweeps over
+// the next kCorridorAhead of the true motion, starting kCorridorSkip ahead of the root (the body
+// itself is not the corridor), kCorridorHalfWidth either side of the centre line, from the floor
+// to head height. Only while the person walks (the root moves at least kCorridorMinTravel in that
+// time): a person standing has no corridor to block.
+constexpr double kCorridorAhead = 1.0;      // s
+constexpr double kCorridorSkip = 0.3;       // m
+constexpr double kCorridorHalfWidth = 0.3;  // m
+constexpr double kCorridorMinTravel = 0.3;  // m
+static bool blocks_corridor(RunState& r) {
+  const Setup& st = r.st;
+  std::vector<Quatd> local(size_t(st.clip.num_joints()));
+  Vec3d ahead;
+  st.truth->pose(r.t + kCorridorAhead, local.data(), &ahead);
+  Vec3d dir(ahead.x() - r.root.x(), ahead.y() - r.root.y(), 0);
+  const double travel = dir.norm();
+  if (travel < kCorridorMinTravel) return false;
+  dir /= travel;
+  const mjModel* m = st.scene->model();
+  for (double s = kCorridorSkip; s <= travel + 1e-9; s += 0.1)
+    for (double z : {0.2, 0.6, 1.0, 1.4, 1.8}) {
+      const Vec3d p(r.root.x() + s * dir.x(), r.root.y() + s * dir.y(), z);
+      for (int g : st.scene->robot().geoms)
+        if (point_geom_distance(m, r.d, g, p) < kCorridorHalfWidth) return true;
+    }
+  return false;
+}
+
 void read_distances(RunState& r) {
   Tallies& y = r.tally;
+  if (blocks_corridor(r)) y.corridor_s += r.dt;
   const StepContacts c = r.contacts.observe(r.d, r.t, r.dt);
   y.min_dist_any = std::min(y.min_dist_any, c.dist_any);
   y.min_dist = std::min(y.min_dist, c.dist_body);

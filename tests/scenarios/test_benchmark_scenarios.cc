@@ -248,3 +248,29 @@ TEST(Pareto, TheBestSettingHasNoRobotCausedContact) {
 
 }  // namespace
 }  // namespace motron::scenarios
+
+namespace motron::scenarios {
+namespace {
+
+// Corridor blocking: the base without a safety layer drives through the walker's path (1 s in
+// the walker's corridor at a crossing at 4.4 s); the oracle waits outside it; a person who
+// stands has no corridor.
+TEST(Corridor, TheBaseWithoutSafetyBlocksTheWalkerAndTheOracleDoesNot) {
+  const std::string base = test::source_path("scenarios/examples/crossing_family.yaml");
+  auto corridor = [&](const std::vector<std::string>& sets) {
+    const RunSummary r = run_scenario(load_scenario(base, sets), RunOptions{});
+    return r.metrics.value("corridor_blocking_s", -1, "robot");
+  };
+  const double free =
+      corridor({"safety.rule=none", "forecaster.type=zero-velocity", "human.cross_time_ms=4400"});
+  EXPECT_GT(free, 0.5);
+  EXPECT_LT(free, 2.0);
+  EXPECT_EQ(corridor({"forecaster.type=oracle", "human.cross_time_ms=4400"}), 0.0);
+  const std::string clip = test::standing_clip(test::scratch_dir("corridor_standing"), 16);
+  EXPECT_EQ(corridor({"safety.rule=none", "forecaster.type=zero-velocity", "human.clip=" + clip,
+                      "human.cross_time_ms=4400", "human.yaw_deg=0", "duration_ms=8000"}),
+            0.0);
+}
+
+}  // namespace
+}  // namespace motron::scenarios

@@ -48,6 +48,8 @@ struct EvaluateArgs {
   int history = 50;
   double horizon_ms = 0.0;
   double occlusion = 0.0;
+  std::vector<std::string> occlude_joints;  // a fixed set over the whole history
+  int occluded_frames = -1;
   std::string occluded_input = "identity";
 };
 
@@ -140,8 +142,11 @@ void run_evaluate(const EvaluateArgs& a) {
     throw Error("evaluate: --checkpoint is required (or --baselines-only)");
   if (a.samples < 0 || a.samples == 1) throw Error("--samples must be 0 or at least 2");
   if (!(a.occlusion >= 0 && a.occlusion <= 1)) throw Error("--occlusion must be in [0, 1]");
+  if (a.occlusion > 0 && !a.occlude_joints.empty())
+    throw Error("evaluate: give --occlusion or --occlude-joints, not both");
   // The convention only matters for occluded joints of a Motron model.
-  const bool occluded_input_used = a.occlusion > 0 && !a.baselines_only && !a.checkpoint.empty();
+  const bool occluded_input_used = (a.occlusion > 0 || !a.occlude_joints.empty()) &&
+                                   !a.baselines_only && !a.checkpoint.empty();
   if (a.occluded_input != "identity" && !occluded_input_used)
     std::fprintf(stderr,
                  "evaluate: --occluded-input has no effect without --occlusion and a "
@@ -201,6 +206,11 @@ void run_evaluate(const EvaluateArgs& a) {
   opt.occlusion_history = history;  // the model's H (or --history): the stretch training draws
   // Its own stream, so that turning occlusion on does not change the sampled futures' seeds.
   opt.occlusion_seed = window_seed(a.seed, 0x6F63636C75646564ull);
+  opt.occluded_joints = a.occlude_joints;
+  opt.occluded_frames = a.occluded_frames;
+  if (!a.occlude_joints.empty())
+    std::fprintf(stderr, "evaluate: history occlusion: %zu joints over all %d history frames\n",
+                 a.occlude_joints.size(), history);
   if (a.occlusion > 0)
     std::fprintf(stderr,
                  "evaluate: history occlusion: each dynamic joint with probability %g over the "
@@ -279,8 +289,19 @@ void add_evaluate_verb(CLI::App& app) {
                   "says, or the last value seen with --occluded-input last-seen; the "
                   "baselines the last value seen; --seed seeds the draws)")
       ->capture_default_str();
+  cmd->add_option("--occlude-joints", a->occlude_joints,
+                  "Occlude these joints (skeleton names, comma-separated) over the whole history of "
+                  "every window, as the paper's occluded-leg figure does; scored like --occlusion "
+                  "(the *_occluded rows are these joints)")
+      ->delimiter(',');
+  cmd->add_option("--occluded-frames", a->occluded_frames,
+                  "With --occlude-joints: occlude them in the last N history frames only; 0 scores "
+                  "them as the occluded group without occluding them (the clean reference); -1 = "
+                  "the whole history")
+      ->check(CLI::Range(-1, 100000))
+      ->capture_default_str();
   cmd->add_option("--occluded-input", a->occluded_input,
-                  "How Motron takes an occluded joint under --occlusion: identity (as node dropout "
+                  "How Motron takes an occluded joint under --occlusion or --occlude-joints: identity (as node dropout "
                   "trains it; the decoder starts at the identity or, for a checkpoint with "
                   "model.occluded_start: last-visible, at the last visible value) or last-seen "
                   "(the value before the stretch fed to the encoder too, as the baselines)")

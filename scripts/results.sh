@@ -82,7 +82,18 @@ fi
     echo "\`forecaster.occluded_input: last-seen\` in a scenario); zero velocity holds the last value seen."
     echo "Joint errors are geodesic; MAE-L2 is over all joints, the occluded ones included."
     echo
-    bash scripts/occlusion_validation.sh "$OUT/occlusion_validation" motron_sim_bandai=models/motron_sim_bandai.ckpt
+    CONFIG=configs/sim_bandai_holdout.yaml bash scripts/occlusion_validation.sh "$OUT/occlusion_validation" motron_sim_bandai=models/motron_sim_bandai.ckpt
+    echo
+    echo "## The paper's occlusion figure: the left leg occluded"
+    echo
+    echo "The left hip and knee (\`UpperLeg_L\`, \`LowerLeg_L\`) occluded over the whole 2 s history of every"
+    echo "held-out validation window (\`evaluate --occlude-joints UpperLeg_L,LowerLeg_L\`), against the same joints"
+    echo "seen (\`--occluded-frames 0\`), \`bash scripts/occlusion_figure.sh DIR\`. Never seen in the window, the"
+    echo "occluded joints start the decoder at the training set's mean rotation (the shipped model's"
+    echo "\`model.occluded_start: last-visible\`); zero velocity holds the value they had 2 s before the present."
+    echo "Plot: [figures/occluded_leg_std.svg](figures/occluded_leg_std.svg). The paper's rendered samples are not made."
+    echo
+    bash scripts/occlusion_figure.sh "$OUT/occlusion_figure"
     echo
     echo "## The simulator model in the closed loop: occluded joints as the identity or as the last value seen"
     echo

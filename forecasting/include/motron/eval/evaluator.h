@@ -59,6 +59,14 @@ struct EvalOptions {
   double occlusion_rate = 0;
   int occlusion_history = 0;
   uint64_t occlusion_seed = 0;
+  // Instead of the random draw: these skeleton joints occluded over the whole history of every
+  // window (occlusion_history frames; the paper's occluded-leg figure). Names must be dynamic
+  // joints of the clips' skeleton; empty = off. Scored like occlusion_rate (the *_occluded rows).
+  std::vector<std::string> occluded_joints;
+  // How many of the last history frames they are occluded in: -1 = occlusion_history (all),
+  // 0 = none (the joints are only scored as the *_occluded group: the reference without
+  // occlusion for the same joints).
+  int occluded_frames = -1;
 };
 
 // Called after each window with (windows done, total).

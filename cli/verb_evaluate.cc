@@ -145,8 +145,8 @@ void run_evaluate(const EvaluateArgs& a) {
   if (a.occlusion > 0 && !a.occlude_joints.empty())
     throw Error("evaluate: give --occlusion or --occlude-joints, not both");
   // The convention only matters for occluded joints of a Motron model.
-  const bool occluded_input_used = (a.occlusion > 0 || !a.occlude_joints.empty()) &&
-                                   !a.baselines_only && !a.checkpoint.empty();
+  const bool occluded_input_used =
+      (a.occlusion > 0 || !a.occlude_joints.empty()) && !a.baselines_only && !a.checkpoint.empty();
   if (a.occluded_input != "identity" && !occluded_input_used)
     std::fprintf(stderr,
                  "evaluate: --occluded-input has no effect without --occlusion and a "
@@ -289,10 +289,11 @@ void add_evaluate_verb(CLI::App& app) {
                   "says, or the last value seen with --occluded-input last-seen; the "
                   "baselines the last value seen; --seed seeds the draws)")
       ->capture_default_str();
-  cmd->add_option("--occlude-joints", a->occlude_joints,
-                  "Occlude these joints (skeleton names, comma-separated) over the whole history of "
-                  "every window, as the paper's occluded-leg figure does; scored like --occlusion "
-                  "(the *_occluded rows are these joints)")
+  cmd->add_option(
+         "--occlude-joints", a->occlude_joints,
+         "Occlude these joints (skeleton names, comma-separated) over the whole history of "
+         "every window, as the paper's occluded-leg figure does; scored like --occlusion "
+         "(the *_occluded rows are these joints)")
       ->delimiter(',');
   cmd->add_option("--occluded-frames", a->occluded_frames,
                   "With --occlude-joints: occlude them in the last N history frames only; 0 scores "
@@ -301,7 +302,8 @@ void add_evaluate_verb(CLI::App& app) {
       ->check(CLI::Range(-1, 100000))
       ->capture_default_str();
   cmd->add_option("--occluded-input", a->occluded_input,
-                  "How Motron takes an occluded joint under --occlusion or --occlude-joints: identity (as node dropout "
+                  "How Motron takes an occluded joint under --occlusion or --occlude-joints: "
+                  "identity (as node dropout "
                   "trains it; the decoder starts at the identity or, for a checkpoint with "
                   "model.occluded_start: last-visible, at the last visible value) or last-seen "
                   "(the value before the stretch fed to the encoder too, as the baselines)")

@@ -241,10 +241,9 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
     const PoseSequence truth = slice_clip(clip, win.present + 1, T);
     const bool fixed = !options.occluded_joints.empty();
     const HistoryOcclusion occ =
-        fixed ? fixed_history_occlusion(skel,
-                                        options.occluded_frames < 0 ? occlusion_history
-                                                                    : options.occluded_frames,
-                                        options.occluded_joints)
+        fixed ? fixed_history_occlusion(
+                    skel, options.occluded_frames < 0 ? occlusion_history : options.occluded_frames,
+                    options.occluded_joints)
         : options.occlusion_rate > 0
             ? draw_history_occlusion(skel, occlusion_history, options.occlusion_rate,
                                      window_seed(options.occlusion_seed, w))

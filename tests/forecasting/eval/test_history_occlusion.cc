@@ -219,5 +219,47 @@ TEST(HistoryOcclusion, GroupErrorsInClosedForm) {
   for (const std::string& m : clean.metrics()) EXPECT_EQ(m.find("_occluded"), std::string::npos);
 }
 
+// A fixed joint set (EvalOptions::occluded_joints, `evaluate --occlude-joints`): J2 and J4
+// occluded over the whole 25-frame history of every window, so zero velocity holds frame
+// present - 25 for them (error 0.01 j (25 + t), mean 0.03 (25 + t)) and the present for the
+// visible J1, J3, J5 (mean 0.03 t); with occluded_frames = 0 they are only scored as the group.
+TEST(HistoryOcclusion, AFixedJointSetOverTheWholeHistory) {
+  const Clip c = turning_clip(5, 80);
+  std::vector<EvalWindow> windows;
+  for (int p = 30; p < 55; p += 5) windows.push_back({0, p, "turning"});
+  ZeroVelocityForecaster zv;
+  EvalOptions opt;
+  opt.steps = 4;
+  opt.occlusion_history = 25;
+  opt.occluded_joints = {"J4", "J2", "J2"};
+  const auto avg = MetricTable::Average::kOverWindows;
+  MetricTable table;
+  evaluate_windows({&c}, windows, {&zv}, opt, &table);
+  for (int t = 1; t <= 4; ++t) {
+    EXPECT_NEAR(table.value("zero_velocity", "average", "angle_error_rad_occluded", t, avg),
+                0.03 * (25 + t), 1e-9)
+        << t;
+    EXPECT_NEAR(table.value("zero_velocity", "average", "angle_error_rad_visible", t, avg),
+                0.03 * t, 1e-9)
+        << t;
+  }
+  MetricTable marked;
+  opt.occluded_frames = 0;
+  evaluate_windows({&c}, windows, {&zv}, opt, &marked);
+  for (int t = 1; t <= 4; ++t)
+    EXPECT_NEAR(marked.value("zero_velocity", "average", "angle_error_rad_occluded", t, avg),
+                0.03 * t, 1e-9)
+        << t;
+  opt.occluded_joints = {"J2", "nope"};
+  try {
+    evaluate_windows({&c}, windows, {&zv}, opt, &marked);
+    FAIL() << "an unknown joint must be refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'nope'"), std::string::npos) << e.what();
+  }
+  opt.occluded_joints = {"J0"};  // static: not a node
+  EXPECT_THROW(evaluate_windows({&c}, windows, {&zv}, opt, &marked), Error);
+}
+
 }  // namespace
 }  // namespace motron

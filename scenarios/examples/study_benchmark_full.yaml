@@ -3,7 +3,7 @@
 # study_workcell.yaml (12) as one zip group that sets each run's `name` (the family, which the
 # report facets by), `human`, `robot`, `obstacles` and the family's settings, as the demo study
 # does; both occlusion levels, the eight cells, and five seeds (the seed draws the occlusion and
-# Motron's samples): 62 x 2 x 8 x 5 = 4960 runs, about 2.5 core-hours. On a Slurm
+# Motron's samples): 62 x 2 x 8 x 5 = 4960 runs, about 2.2 core-hours. On a Slurm
 # cluster (docs/studies.md):
 #   scripts/slurm_study.sh scenarios/examples/study_benchmark_full.yaml /scratch/$USER/bench 16 4
 # On one machine: ./build/motron-sim study scenarios/examples/study_benchmark_full.yaml --out out/bench --jobs N

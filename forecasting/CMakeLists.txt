@@ -1,5 +1,6 @@
 # The MuJoCo-free core: SO(3) maths, skeleton, clip, kinematics, the Motron network and its metrics.
-# Eigen and the standard library only, so it can be embedded on a robot.
+# Eigen, the standard library and POSIX file calls (atomic_file.cc: fsync and rename for writes
+# that are complete or absent) only, so it can be embedded on a robot.
 add_library(motron_forecasting
   src/skeleton.cc
   src/clip.cc

@@ -97,7 +97,7 @@ fi
     echo
     echo "## The simulator model in the closed loop: occluded joints as the identity or as the last value seen"
     echo
-    echo "\`scenarios/examples/study_occluded_input.yaml\` (90 runs): five held-out validation clips replayed in"
+    echo "\`scenarios/examples/study_occluded_input.yaml\` ($(./build/motron-sim study scenarios/examples/study_occluded_input.yaml --out "$OUT/occluded_input_list" --list 2>/dev/null | grep -c "^r[0-9]") runs): held-out validation clips replayed in"
     echo "the scene, random joint dropout (each joint hidden in stretches of 40 ms to 2 s, a long-run fraction of 0, 25 and 50 %),"
     echo "Motron queried at every control step; the robot parked away, the safety layer off. Means over runs"
     echo "of each run's mean over its unpadded queries (\`python3 scripts/occluded_input_table.py DIR\`)."

@@ -67,7 +67,7 @@ TEST(CliDemo, ReplaysEveryShippedClipAndRendersTheForecast) {
   MOTRON_REQUIRE_CLI();
   MOTRON_REQUIRE(!render::find_ffmpeg().empty(), "ffmpeg (the demo writes an MP4)");
   const std::string out = scratch_dir("cli_demo");
-  // A two-run study instead of the default 36 runs (the same code path, minutes less under the
+  // A two-run study instead of the default 192 runs (the same code path, minutes less under the
   // sanitizers).
   const CliRun r =
       run_cli("demo --out " + out + " --study " + source_path("tests/data/study_tiny.yaml"));

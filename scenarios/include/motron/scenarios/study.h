@@ -85,7 +85,7 @@ Study parse_study_plan(const std::string& text, const std::string& where);
 Study load_study_plan(const std::string& dir);  // DIR/plan.yaml
 bool same_plan(const Study& a, const Study& b);
 // The first input file of `recorded` whose current fingerprint in `now` differs in size or
-// CRC-32, as a message naming the file ("" when none does). Files are matched by their path
+// FNV-1a digest, as a message naming the file ("" when none does). Files are matched by their path
 // relative to each study's base scenario folder, so plans from other machines compare too.
 std::string input_difference(const Study& recorded, const Study& now);
 // Fingerprints `study`'s inputs again (the files as they are now) and compares: "" when none

@@ -52,9 +52,14 @@ rm -rf "$B/seeds"
 mkdir -p "$B/seeds/config_yaml" "$B/seeds/scenario_yaml" "$B/seeds/study_yaml" "$B/artifacts" \
   "$B/logs"
 cp configs/*.yaml "$B/seeds/config_yaml/"
-cp scenarios/examples/crossing_walk.yaml scenarios/examples/handover_walk.yaml \
+cp scenarios/examples/crossing_walk.yaml scenarios/examples/handover_walk.yaml scenarios/examples/*_family.yaml \
   "$B/seeds/scenario_yaml/"
-cp scenarios/examples/study_*.yaml tests/data/study_tiny.yaml "$B/seeds/study_yaml/"
+# Every committed study but the full benchmark (4,960 runs: seconds per input under the
+# sanitizers, near the per-input timeout; study_demo.yaml has the same shape in 192 runs).
+for f in scenarios/examples/study_*.yaml; do
+  [ "$(basename "$f")" = study_benchmark_full.yaml ] || cp "$f" "$B/seeds/study_yaml/"
+done
+cp tests/data/study_tiny.yaml "$B/seeds/study_yaml/"
 
 # Per harness: seed folders, dictionary, longest input.
 args_for() {

@@ -37,9 +37,9 @@ constexpr double kCorridorHalfWidth = 0.3;  // m
 constexpr double kCorridorMinTravel = 0.3;  // m
 static bool blocks_corridor(RunState& r) {
   const Setup& st = r.st;
-  std::vector<Quatd> local(size_t(st.clip.num_joints()));
+  // r.fk_local is aim_and_plan's scratch, filled there later in the step.
   Vec3d ahead;
-  st.truth->pose(r.t + kCorridorAhead, local.data(), &ahead);
+  st.truth->pose(r.t + kCorridorAhead, r.fk_local.data(), &ahead);
   Vec3d dir(ahead.x() - r.root.x(), ahead.y() - r.root.y(), 0);
   const double travel = dir.norm();
   if (travel < kCorridorMinTravel) return false;

@@ -29,6 +29,13 @@ std::string g9(double v) {
   return b;
 }
 
+// Progress lines: as many digits as a reader needs (the manifest keeps them all).
+std::string fixed(double v, int digits) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
 std::string vec_text(const Vec3d& v) {
   return "[" + g9(v.x()) + ", " + g9(v.y()) + ", " + g9(v.z()) + "]";
 }
@@ -41,18 +48,6 @@ std::string quoted(const std::string& s) {
     out += c;
   }
   return out + "\"";
-}
-
-double occluded_fraction(const VisibilityMask& m, const Skeleton& sk) {
-  int64_t total = 0, hidden = 0;
-  for (int j : sk.dynamic_joints()) {
-    if (j == 0) continue;
-    for (int f = 0; f < m.frames; ++f) {
-      ++total;
-      hidden += m.at(f, j) ? 0 : 1;
-    }
-  }
-  return total ? double(hidden) / double(total) : 0.0;
 }
 
 std::string manifest_text(const AugmentSpec& spec, const AugmentResult& r) {
@@ -93,6 +88,7 @@ std::string manifest_text(const AugmentSpec& spec, const AugmentResult& r) {
     t += "    frames: " + std::to_string(it.frames) + "\n";
     t += "    fps: " + g9(it.fps) + "\n";
     t += "    occluded_fraction: " + g9(it.occluded_fraction) + "\n";
+    t += "    mask_redraws: " + std::to_string(it.redraws) + "\n";
     t += "    sensors:" + std::string(it.sensors.empty() ? " []" : "") + "\n";
     for (const SensorPlacement& s : it.sensors)
       t += "      - {block: " + std::to_string(s.block) + ", position: " + vec_text(s.position) +
@@ -135,7 +131,7 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
                      "exists and is neither empty nor an augmented set (no augment.yaml): "
                      "refusing to replace it");
   // Every source is read before anything is written.
-  const std::vector<std::string> files = sim::list_clip_files(spec.sources);
+  const std::vector<std::string> files = sim::list_clip_files(spec.sources, spec.exclude);
   if (files.empty()) throw file_error(spec.path, 0, "sources hold no clip file");
   std::vector<Clip> clips;
   for (const std::string& f : files) clips.push_back(sim::import_clip(f));
@@ -181,7 +177,7 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
           save_clip(clip, (tmp / "clips" / (it.id + ".mclip")).string());
           if (!spec.occlusion.empty()) {
             it.has_mask = true;
-            it.occluded_fraction = occluded_fraction(mask, clip.skeleton);
+            it.occluded_fraction = mask_occluded_fraction(mask, clip.skeleton);
             fraction_sum += it.occluded_fraction;
             ++masked;
             write_file_atomically((tmp / "masks" / (it.id + ".mask.csv")).string(),
@@ -190,9 +186,13 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
           r.frames += it.frames;
           if (log)
             *log << "augment " << it.id << ": " << fs::path(it.source).filename().string()
-                 << (it.mirrored ? " mirrored" : "") << ", yaw " << g9(yaw_deg) << " deg, time x"
-                 << g9(scale) << ", " << it.frames << " frames"
-                 << (it.has_mask ? ", occluded " + g9(100 * it.occluded_fraction) + " %" : "")
+                 << (it.mirrored ? " mirrored" : "") << ", yaw " << fixed(yaw_deg, 1)
+                 << " deg, time x" << fixed(scale, 3) << ", " << it.frames << " frames"
+                 << (it.has_mask ? ", occluded " + fixed(100 * it.occluded_fraction, 1) + " %" +
+                                       (it.redraws ? " (mask drawn " +
+                                                         std::to_string(it.redraws + 1) + " times)"
+                                                   : "")
+                                 : "")
                  << std::endl;
           r.items.push_back(it);
         }

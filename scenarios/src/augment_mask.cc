@@ -90,10 +90,9 @@ void draw_sensor(const RandomSensors& rs, const Vec3d& centre, int block, int in
   }
 }
 
-}  // namespace
-
-VisibilityMask augment_mask(const AugmentSpec& spec, const Clip& clip, uint64_t seed,
-                            AugmentItem* item) {
+// One draw of the item's mask (augment_mask draws again when it hides too much).
+VisibilityMask draw_mask(const AugmentSpec& spec, const Clip& clip, uint64_t seed,
+                         AugmentItem* item) {
   VisibilityMask mask;
   mask.reset(clip.num_frames(), clip.num_joints());
   item->sensors.clear();
@@ -206,6 +205,45 @@ VisibilityMask augment_mask(const AugmentSpec& spec, const Clip& clip, uint64_t 
     for (int j = 0; j < clip.num_joints(); ++j) mask.at(f, j) = obs.visible[size_t(j)];
   }
   return mask;
+}
+
+}  // namespace
+
+double mask_occluded_fraction(const VisibilityMask& m, const Skeleton& sk) {
+  int64_t total = 0, hidden = 0;
+  for (int j : sk.dynamic_joints()) {
+    if (j == 0) continue;
+    for (int f = 0; f < m.frames; ++f) {
+      ++total;
+      hidden += m.at(f, j) ? 0 : 1;
+    }
+  }
+  return total ? double(hidden) / double(total) : 0.0;
+}
+
+VisibilityMask augment_mask(const AugmentSpec& spec, const Clip& clip, uint64_t seed,
+                            AugmentItem* item) {
+  // Only random sensors are drawn again: fixed sensors and obstacles are the user's choice, and
+  // random dropout alone never hides everything.
+  bool random_sensors = false;
+  for (const AugmentOcclusion& a : spec.occlusion) random_sensors |= a.random_sensors;
+  if (!random_sensors) return draw_mask(spec, clip, seed, item);
+  double worst = 0;
+  for (int attempt = 0; attempt < kMaxMaskDraws; ++attempt) {
+    // The first draw keeps the item's seed, so sets whose masks all pass are unchanged.
+    const uint64_t s = attempt == 0 ? seed : mix(seed, uint64_t(1000 + attempt));
+    VisibilityMask mask = draw_mask(spec, clip, s, item);
+    const double hidden = mask_occluded_fraction(mask, clip.skeleton);
+    item->redraws = attempt;
+    if (hidden <= spec.max_occluded_fraction) return mask;
+    worst = attempt == 0 ? hidden : std::min(worst, hidden);
+  }
+  const std::string what =
+      item->id.empty() ? "an item" : "item " + item->id + " (" + item->source + ")";
+  throw Error(spec.path + ": " + what + ": all " + std::to_string(kMaxMaskDraws) +
+              " mask draws hide more than max_occluded_fraction " +
+              std::to_string(spec.max_occluded_fraction) + " of the joints (the best hid " +
+              std::to_string(worst) + "); place the sensors where they can see the person");
 }
 
 }  // namespace motron::scenarios

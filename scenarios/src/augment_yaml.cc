@@ -70,6 +70,41 @@ void read_block(YamlFields f, AugmentOcclusion* a) {
   read_occlusion(f, &a->model);  // the scenario's reader; finishes the mapping
 }
 
+// A path or a list of paths under `key`, each resolved against the spec's folder and required
+// to exist; the key is removed from `root`. Absent: an error if `required`, else empty.
+std::vector<std::string> read_paths(YAML::Node& root, const char* key, const std::string& path,
+                                    bool required) {
+  const YAML::Node node = root[key];
+  const std::string where = path + ":" + std::to_string(yaml_line(node.IsDefined() ? node : root));
+  std::vector<std::string> out;
+  if (!node.IsDefined() || node.IsNull()) {
+    if (required) throw Error(where + ": " + key + " is required");
+    root.remove(key);
+    return out;
+  }
+  if (!node.IsSequence() && !node.IsScalar())
+    throw Error(where + ": " + key + " must be a path or a list of paths");
+  std::vector<YAML::Node> entries;
+  if (node.IsScalar())
+    entries.push_back(node);
+  else
+    for (const YAML::Node& n : node) entries.push_back(n);
+  if (entries.empty() && required) throw Error(where + ": " + key + " must not be empty");
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const YAML::Node& n = entries[i];
+    const std::string at =
+        path + ":" + std::to_string(yaml_line(n)) + ": " + key + "." + std::to_string(i);
+    if (!n.IsScalar() || n.Scalar().empty()) throw Error(at + " must be a path");
+    fs::path p(n.Scalar());
+    if (p.is_relative()) p = fs::path(path).parent_path() / p;
+    const std::string resolved = p.lexically_normal().string();
+    if (!fs::exists(resolved)) throw Error(at + " names a path that does not exist: " + resolved);
+    out.push_back(resolved);
+  }
+  root.remove(key);
+  return out;
+}
+
 }  // namespace
 
 AugmentSpec parse_augment_spec(const std::string& text, const std::string& path,
@@ -85,32 +120,10 @@ AugmentSpec parse_augment_spec(const std::string& text, const std::string& path,
   s.path = path;
   s.text = text;
   s.overrides = overrides;
-  // `sources` is a list of paths, which YamlFields has no reader for: it is read here and
-  // removed before the rest of the mapping is checked.
-  const YAML::Node sources = root["sources"];
-  const std::string where =
-      path + ":" + std::to_string(yaml_line(sources.IsDefined() ? sources : root));
-  if (!sources.IsDefined() || sources.IsNull()) throw Error(where + ": sources is required");
-  if (!sources.IsSequence() && !sources.IsScalar())
-    throw Error(where + ": sources must be a path or a list of paths");
-  std::vector<YAML::Node> entries;
-  if (sources.IsScalar())
-    entries.push_back(sources);
-  else
-    for (const YAML::Node& n : sources) entries.push_back(n);
-  if (entries.empty()) throw Error(where + ": sources must not be empty");
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const YAML::Node& n = entries[i];
-    const std::string at =
-        path + ":" + std::to_string(yaml_line(n)) + ": sources." + std::to_string(i);
-    if (!n.IsScalar() || n.Scalar().empty()) throw Error(at + " must be a path");
-    fs::path p(n.Scalar());
-    if (p.is_relative()) p = fs::path(path).parent_path() / p;
-    const std::string resolved = p.lexically_normal().string();
-    if (!fs::exists(resolved)) throw Error(at + " names a path that does not exist: " + resolved);
-    s.sources.push_back(resolved);
-  }
-  root.remove("sources");
+  // `sources` and `exclude` are lists of paths, which YamlFields has no reader for: they are
+  // read here and removed before the rest of the mapping is checked.
+  s.sources = read_paths(root, "sources", path, true);
+  s.exclude = read_paths(root, "exclude", path, false);
 
   YamlFields f(root, path, "", std::make_shared<const std::set<std::string>>(keys));
   f.uint64("seed", &s.seed);
@@ -118,6 +131,7 @@ AugmentSpec parse_augment_spec(const std::string& text, const std::string& path,
   f.boolean("mirror", &s.mirror);
   read_range(f, "yaw_deg", &s.yaw_deg, -360, 360);
   read_range(f, "time_scale", &s.time_scale, 0.1, 10);
+  f.number("max_occluded_fraction", &s.max_occluded_fraction, 0, 1);
   for (YamlFields o : f.list_of_maps("occlusion")) {
     AugmentOcclusion a;
     read_block(o, &a);

@@ -26,6 +26,9 @@ add_dependencies(test_study_cli motron-sim)
 # byte-identical output per seed, the atomic folder, a short training run from the set.
 motron_add_test(test_augment SOURCES test_augment.cc LIBS motron_scenarios motron_cli_train)
 target_include_directories(test_augment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Random sensors that must see the person (max_occluded_fraction) and held-out clips (exclude).
+motron_add_test(test_augment_redraw SOURCES test_augment_redraw.cc LIBS motron_scenarios)
+target_include_directories(test_augment_redraw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
 # Training configuration files (motron_config, scenarios/src/config_yaml.cc): the shipped configs
 # and every kind of error, with file and line.

@@ -49,6 +49,7 @@ struct AugmentSpec {
   std::string text;  // its text (copied into the manifest)
   std::vector<std::string> overrides;
   std::vector<std::string> sources;  // clip files/folders, resolved against the spec's folder
+  std::vector<std::string> exclude;  // files/folders of `sources` left out (held-out clips)
   uint64_t seed = 1;
   int copies = 1;          // items per source (mirror: twice as many)
   bool mirror = false;     // each copy also mirrored
@@ -56,7 +57,13 @@ struct AugmentSpec {
   Range time_scale{1, 1};  // duration factor: 1.25 = the motion lasts 1.25x as long
   std::vector<AugmentOcclusion> occlusion;
   std::vector<ObstacleSpec> obstacles;  // in every item's line-of-sight scene
+  // With random sensors, an item whose mask hides more than this share of (frame, joint) pairs
+  // is drawn again (a sensor behind a wall or out of range teaches nothing), at most
+  // kMaxMaskDraws times. Fixed sensors are taken as given.
+  double max_occluded_fraction = 0.9;
 };
+
+constexpr int kMaxMaskDraws = 32;
 
 AugmentSpec load_augment_spec(const std::string& path,
                               const std::vector<std::string>& overrides = {});
@@ -80,7 +87,11 @@ struct AugmentItem {
   double fps = 0;
   bool has_mask = false;
   double occluded_fraction = 0;  // over (frame, dynamic joint but the root)
+  int redraws = 0;               // masks drawn again for exceeding max_occluded_fraction
 };
+
+// The share of (frame, dynamic joint other than the root) pairs that `mask` hides.
+double mask_occluded_fraction(const VisibilityMask& mask, const Skeleton& skeleton);
 
 // The transforms in their order: mirror (sagittal plane at frame 0), time scale (slerp
 // resampling at the same frame rate: `scale` is the duration factor), rotation by `yaw` radians
@@ -89,6 +100,8 @@ Clip augment_transform(const Clip& clip, bool mirror, double scale, double yaw);
 
 // The visibility mask of `clip` (already transformed, world coordinates) under the spec's
 // occlusion blocks, with the item's random draws from `seed`. Fills item->sensors/obstacles.
+// Draws again (item->redraws) while the mask hides more than spec.max_occluded_fraction; throws
+// motron::Error naming the item's source when kMaxMaskDraws draws all do.
 VisibilityMask augment_mask(const AugmentSpec& spec, const Clip& clip, uint64_t seed,
                             AugmentItem* item);
 

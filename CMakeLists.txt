@@ -59,6 +59,8 @@ if(MOTRON_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# The Python module motron_sim (optional: needs pybind11-dev and python3-dev; docs/python.md).
+add_subdirectory(python)
 if(MOTRON_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -18,6 +18,7 @@ PACKAGES=(
   libosmesa6-dev liblodepng-dev ffmpeg  # off-screen rendering, PNG and video
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   gnuplot-nox              # study report plots (motron-sim report)
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module motron_sim
 )
 
 SUDO=""

@@ -372,6 +372,11 @@ void MotronPoseForecaster::fill_forecast(const std::shared_ptr<MotronDistributio
   f.distribution = d;
 }
 
+const MotronMixture* motron_mixture(const Forecast& forecast) {
+  const auto* d = dynamic_cast<const MotronDistribution*>(forecast.distribution.get());
+  return d ? &d->mix : nullptr;
+}
+
 Model<float> model_from_checkpoint(const Checkpoint& ckpt, const std::string& path) {
   Model<float> model(net_shape(ckpt.model, ckpt.skeleton));
   params_from_blocks(ckpt.params, &model, path);

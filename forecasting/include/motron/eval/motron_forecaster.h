@@ -93,6 +93,10 @@ class MotronPoseForecaster : public PoseForecaster {
   std::unique_ptr<Impl> impl_;
 };
 
+// The mixture behind a forecast that MotronPoseForecaster::predict()/predict_into() filled (null
+// for another forecaster's): the raw distribution without mixture()'s copies (Python bindings).
+const MotronMixture* motron_mixture(const Forecast& forecast);
+
 // Builds the network of a checkpoint (net_shape + its parameter blocks). `path` is for messages.
 Model<float> model_from_checkpoint(const Checkpoint& ckpt, const std::string& path);
 

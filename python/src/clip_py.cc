@@ -1,0 +1,114 @@
+// motron_sim.Clip and load_clip: a mocap clip (BVH, Human3.6M text, .mclip) with numpy views of
+// its local rotations and root translations.
+#include <sstream>
+
+#include "bindings.h"
+#include "motron/clip_io.h"
+#include "motron/clip_ops.h"
+#include "motron/error.h"
+#include "motron/sim/mocap_import.h"
+
+namespace motron::python {
+
+namespace {
+
+// A numpy view of the clip's storage, kept alive by the Python Clip object `owner`.
+py::array rotations_view(py::object owner) {
+  Clip& c = owner.cast<Clip&>();
+  const py::ssize_t F = c.num_frames(), J = c.num_joints(), d = sizeof(double);
+  return py::array_t<double>({F, J, py::ssize_t(4)}, {J * 4 * d, 4 * d, d},
+                             c.rotations.empty() ? nullptr : c.rotations.data()->data(), owner);
+}
+
+py::array translation_view(py::object owner) {
+  Clip& c = owner.cast<Clip&>();
+  const py::ssize_t F = c.num_frames(), d = sizeof(double);
+  return py::array_t<double>({F, py::ssize_t(3)}, {3 * d, d},
+                             c.root_translation.empty() ? nullptr : c.root_translation.data()->data(),
+                             owner);
+}
+
+std::string repr(const Clip& c) {
+  std::ostringstream s;
+  s << "<motron_sim.Clip '" << c.source << "': skeleton " << c.skeleton.name << ", "
+    << c.num_joints() << " joints, " << c.num_frames() << " frames at " << c.fps << " Hz>";
+  return s.str();
+}
+
+}  // namespace
+
+void init_clip(py::module_& m) {
+  py::class_<Clip, std::shared_ptr<Clip>>(
+      m, "Clip",
+      "A motion clip: skeleton, frame rate, per frame the root's world position and every "
+      "joint's local rotation (joint 0's rotation is the root's world orientation). SI units, "
+      "Z-up world, quaternions (w, x, y, z). `rotations` and `root_translation` are numpy views "
+      "of the clip's storage (writing to them changes the clip).")
+      .def_property_readonly("source", [](const Clip& c) { return c.source; },
+                             "the file it was read from")
+      .def_property_readonly("fps", [](const Clip& c) { return c.fps; }, "frame rate (Hz)")
+      .def_property_readonly("num_frames", &Clip::num_frames)
+      .def_property_readonly("num_joints", &Clip::num_joints)
+      .def_property_readonly("duration", &Clip::duration, "num_frames / fps (s)")
+      .def_property_readonly("skeleton_name", [](const Clip& c) { return c.skeleton.name; })
+      .def_property_readonly(
+          "skeleton_signature", [](const Clip& c) { return c.skeleton.signature(); },
+          "the 64-bit digest checkpoints are checked against")
+      .def_property_readonly("joint_names", [](const Clip& c) { return c.skeleton.joints; })
+      .def_property_readonly(
+          "parents",
+          [](const Clip& c) {
+            py::array_t<int> a(py::ssize_t(c.skeleton.parents.size()));
+            for (size_t j = 0; j < c.skeleton.parents.size(); ++j)
+              a.mutable_data()[j] = c.skeleton.parents[j];
+            return a;
+          },
+          "parent index per joint (-1 for the root), numpy int32 [joints]")
+      .def_property_readonly(
+          "offsets",
+          [](const Clip& c) {
+            py::array_t<double> a({py::ssize_t(c.num_joints()), py::ssize_t(3)});
+            for (int j = 0; j < c.num_joints(); ++j) put(a.mutable_data(j, 0), c.skeleton.offsets[j]);
+            return a;
+          },
+          "rest offset of every joint from its parent (m, parent frame), [joints, 3]")
+      .def_property_readonly(
+          "is_static",
+          [](const Clip& c) { return std::vector<bool>(c.skeleton.is_static.begin(),
+                                                       c.skeleton.is_static.end()); },
+          "per joint: static (never forecast)")
+      .def_property_readonly(
+          "dynamic_joints", [](const Clip& c) { return c.skeleton.dynamic_joints(); },
+          "the forecaster's graph nodes (joint indices, in joint order)")
+      .def_property_readonly("rotations", &rotations_view,
+                             "local rotations, float64 [frames, joints, 4], (w, x, y, z)")
+      .def_property_readonly("root_translation", &translation_view,
+                             "root (joint 0) world position, float64 [frames, 3], metres")
+      .def(
+          "resampled",
+          [](const Clip& c, double fps, int phase) {
+            return std::make_shared<Clip>(resample(c, fps, phase));
+          },
+          py::arg("fps"), py::arg("phase") = 0,
+          "A copy at another frame rate (slerp of rotations, linear root), as the forecaster "
+          "reads clips at its own rate (phase 0)")
+      .def(
+          "save", [](const Clip& c, const py::object& path) { save_clip(c, fspath(path)); },
+          py::arg("path"), "Writes the clip as a binary .mclip file (atomically)")
+      .def("__len__", &Clip::num_frames)
+      .def("__repr__", &repr);
+
+  m.def(
+      "load_clip",
+      [](const py::object& path) {
+        const std::string p = fspath(path);
+        py::gil_scoped_release release;
+        return std::make_shared<Clip>(sim::import_clip(p));
+      },
+      py::arg("path"),
+      "Reads a mocap file: BVH (.bvh, .bvh.gz), Human3.6M exponential-map text (.txt, "
+      ".txt.gz) or the binary .mclip format; gzip is detected from the content. Raises "
+      "motron_sim.Error naming the file on a missing or malformed file.");
+}
+
+}  // namespace motron::python

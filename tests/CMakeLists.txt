@@ -125,6 +125,11 @@ motron_add_test(test_training_masks
   SOURCES sim/test_training_masks.cc
   LIBS motron_sim)
 
+# Augmented sets in open formats: .npy/.npz to NumPy's specification (numpy itself loads the
+# files, with /usr/bin/python3), the clip layout, malformed archives; the BVH writer re-imported.
+motron_add_test(test_sim_npz SOURCES sim/test_npz_io.cc LIBS motron_sim PkgConfig::LIBZIP)
+motron_add_test(test_sim_export_bvh SOURCES sim/test_export_bvh.cc LIBS motron_sim)
+
 # render/: off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one
 # llvmpipe thread, so the suite does not oversubscribe the 2 cores); motron_render carries
 # LeakSanitizer suppressions for Mesa and LLVM only (render/src/gl_context.cc). They pass under
@@ -172,3 +177,14 @@ add_dependencies(test_cli_import motron-sim)
 
 # scenarios/: configuration files, occlusion, robots, scenario runs, studies, augmentation.
 add_subdirectory(scenarios)
+
+# scripts/slurm_study.sh on a real Slurm cluster (the one-node cluster of `bash
+# scripts/slurm_local.sh start`, or SLURM_CONF): array job + merge byte-identical to the
+# unsharded study, and a cancelled task resubmitted. Skips without a cluster, fails under CI.
+# It tests the script, not the code: not under the sanitizers (no_sanitize). Its jobs use both
+# cores of the one node (PROCESSORS 2).
+add_test(NAME slurm_study
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_slurm_study.sh ${CMAKE_SOURCE_DIR}
+    ${CMAKE_BINARY_DIR})
+set_tests_properties(slurm_study PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 PROCESSORS 2
+  LABELS "slurm;no_sanitize")

@@ -52,6 +52,7 @@ TrainRunResult run_training(const TrainRunOptions& o) {
   if (o.iterations >= 0) cfg.train.iterations = o.iterations;
   if (!o.out_dir.empty()) cfg.train.out_dir = o.out_dir;
   if (o.threads > 0) cfg.train.threads = o.threads;
+  if (o.seed >= 0) cfg.train.seed = static_cast<unsigned long long>(o.seed);
   if (!o.resume.empty() && !o.init_from.empty())
     throw Error(
         "--resume and --init-from exclude each other (resume continues a training state, "

@@ -25,6 +25,7 @@ struct TrainRunOptions {
   long iterations = -1;  // stop after this iteration (total, resumed ones included); -1 = config
   std::string out_dir;   // "" = train.out_dir of the config
   int threads = -1;      // -1 = train.threads of the config
+  long long seed = -1;   // train.seed override (repeated runs of one config); -1 = config
   std::ostream* log = nullptr;              // progress lines (null = silent)
   const std::atomic<bool>* stop = nullptr;  // set asynchronously to stop after an iteration
 };

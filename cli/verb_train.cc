@@ -55,6 +55,9 @@ void add_train_verb(CLI::App& app) {
   cmd->add_option("--out", opt->out_dir, "Output folder (default train.out_dir)");
   cmd->add_option("--threads", opt->threads, "Worker threads (default train.threads)")
       ->check(CLI::Range(1, 256));
+  cmd->add_option("--seed", opt->seed,
+                  "Training seed (default train.seed): repeated runs of one configuration")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([opt] {
     g_stop.store(false);
     std::signal(SIGINT, on_stop_signal);

@@ -94,6 +94,27 @@ TEST(TrainRun, ResumeIsBitIdentical) {
       0);
 }
 
+// --seed overrides train.seed: the same seed repeats a run exactly, another seed draws other
+// batches (so repeated runs of one configuration need no copies of it).
+TEST(TrainRun, SeedOptionRepeatsOrChangesTheRun) {
+  auto run = [](const std::string& name, long long seed) {
+    TrainRunOptions o;
+    o.config_path = kTiny;
+    o.out_dir = test::scratch_dir(name);
+    o.iterations = 3;
+    o.seed = seed;
+    return run_training(o);
+  };
+  const TrainRunResult a = run("train_seed_a", 11), b = run("train_seed_b", 11);
+  const TrainRunResult c = run("train_seed_c", 12), d = run("train_seed_d", -1);
+  ASSERT_EQ(a.losses.size(), 3u);
+  EXPECT_EQ(a.losses, b.losses);
+  EXPECT_NE(a.losses, c.losses);
+  const TrainRunResult config_seed = train_tiny(test::scratch_dir("train_seed_e"), 3);
+  EXPECT_EQ(d.losses, config_seed.losses);  // -1: the configuration's seed
+  EXPECT_NE(a.losses, config_seed.losses);
+}
+
 // model.occluded_start: last-visible (docs/training.md): the trainer computes the training set's
 // mean rotations at start-up and records them with the field (checkpoint version 3); a model of
 // the paper's mode can be fine-tuned in it (--init-from), and under node dropout the two modes

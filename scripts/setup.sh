@@ -19,6 +19,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   gnuplot-nox              # study report plots (motron-sim report)
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module motron_sim
+  libzip-dev               # .npz output (augment --format npz, convert OUT.npz); its tests load them with python3-numpy
 )
 
 SUDO=""

@@ -59,6 +59,11 @@ say "Slurm at SLURM_CONF=$SLURM_CONF, node states: $(echo "$NODES" | tr '\n' ' '
 W="$BIN/test_scratch/slurm_study"
 rm -rf "$W"
 mkdir -p "$W"
+# The jobs run a private copy: each task and worker executes the program anew, and a rebuild of
+# build/motron-sim meanwhile would fail them ("Permission denied" while the linker writes it) or
+# mix two versions (docs/studies.md).
+cp "$MOTRON_SIM" "$W/motron-sim"
+export MOTRON_SIM="$W/motron-sim"
 STUDY=tests/data/study_slurm.yaml
 cd "$SRC"  # scripts/slurm_study.sh is run from the repository root, as documented
 

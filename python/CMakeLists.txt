@@ -41,7 +41,7 @@ set_target_properties(motron_forecasting motron_sim motron_render motron_config 
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pybind11_add_module(motron_sim_py MODULE src/module.cc src/clip_py.cc src/forecaster_py.cc
-  src/scenario_py.cc)
+  src/scenario_py.cc src/alloc_count.cc)
 set_target_properties(motron_sim_py PROPERTIES OUTPUT_NAME motron_sim
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(motron_sim_py PRIVATE motron_scenarios motron_sim motron_forecasting)

@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,10 @@ inline void put(double* dst, const Mat3d& m) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) dst[3 * r + c] = m(r, c);
 }
+
+// Heap allocations by the module's C++ code so far (alloc_count.cc).
+extern std::atomic<long> g_allocations;
+inline long allocations() { return g_allocations.load(std::memory_order_relaxed); }
 
 void init_clip(py::module_& m);
 void init_forecaster(py::module_& m);

@@ -150,9 +150,11 @@ class PyForecaster {
     return s;
   }
 
-  py::dict run(int steps) {
+  // a0: the allocation count when the predict call started.
+  py::dict run(int steps, long a0) {
     fc_->predict_into(hist_, steps, &out_);
     const MotronMixture* mx = motron_mixture(out_);
+    last_allocations_ = allocations() - a0;
     if (!mx) throw Error(path_ + ": the forecast has no Motron mixture");
     return forecast_dict(out_, *mx, J(), model_.fps);
   }
@@ -160,6 +162,7 @@ class PyForecaster {
   // The H frames of `clip` (read at the model's rate, phase 0, as `motron-sim forecast`) that
   // end at frame `frame`.
   py::dict predict_clip(const std::shared_ptr<Clip>& clip, int frame, const py::object& steps) {
+    const long a0 = allocations();
     require_skeleton_of(*clip);
     const Clip* c = clip.get();
     if (std::abs(clip->fps - model_.fps) > 1e-9 * model_.fps) {
@@ -186,13 +189,14 @@ class PyForecaster {
       hist_.root_translation[f] = c->root_translation[first + f];
     }
     hist_.visible.clear();
-    return run(s);
+    return run(s, a0);
   }
 
   // A history from numpy: rotations [H, J, 4], optional root [H, 3] and visibility [H, J].
   py::dict predict_array(const py::array_t<double, py::array::c_style | py::array::forcecast>& q,
                          const py::object& root, const py::object& visible,
                          const py::object& steps) {
+    const long a0 = allocations();
     const int Hn = H(), Jn = J();
     if (q.ndim() != 3 || q.shape(0) != Hn || q.shape(1) != Jn || q.shape(2) != 4)
       throw Error(path_ + ": history must be [" + std::to_string(Hn) + ", " + std::to_string(Jn) +
@@ -235,7 +239,7 @@ class PyForecaster {
         }
       }
     }
-    return run(s);
+    return run(s, a0);
   }
 
   py::dict sample(int n, uint64_t seed) {
@@ -261,6 +265,7 @@ class PyForecaster {
   ModelConfig model_;
   Skeleton skeleton_;
   int64_t iteration_ = -1;
+  long last_allocations_ = 0;  // heap allocations of the last predict's C++ part
   std::unique_ptr<MotronPoseForecaster> fc_;
   PoseSequence hist_;
   Forecast out_;
@@ -309,8 +314,10 @@ class PyStream {
 
   py::dict query(const py::object& steps) {
     const int s = steps.is_none() ? max_steps_ : steps.cast<int>();
+    const long a0 = allocations();
     const StreamingForecast& r = stream_.query(s);
     const MotronMixture* mx = motron_mixture(r.forecast);
+    last_allocations_ = allocations() - a0;
     if (!mx) throw Error(f_->path_ + ": the forecast has no Motron mixture");
     py::dict d = forecast_dict(r.forecast, *mx, f_->J(), f_->model_.fps);
     d["present_time_s"] = r.present_time_s;
@@ -351,6 +358,7 @@ class PyStream {
   std::vector<uint8_t> vis_;
   int max_steps_;
   const StreamingForecast* last_ = nullptr;
+  long last_allocations_ = 0;
   std::vector<PoseSequence> samples_;
   std::vector<int> modes_;
 };
@@ -416,6 +424,9 @@ void init_forecaster(py::module_& m) {
           py::keep_alive<0, 1>(),
           "A streaming forecaster (the scenarios' control loop): observe(t, pose, root, "
           "visible) per step at any rate, query(steps) at the latest model frame.")
+      .def_property_readonly(
+          "_last_allocations", [](const PyForecaster& f) { return f.last_allocations_; },
+          "heap allocations of the last predict() before its numpy arrays (tests: 0 after warm-up)")
       .def("__repr__", [](const PyForecaster& f) {
         std::ostringstream s;
         s << "<motron_sim.Forecaster '" << f.path_ << "': " << f.skeleton_.name << ", "
@@ -443,6 +454,8 @@ void init_forecaster(py::module_& m) {
       .def("history", &PyStream::history,
            "(rotations [H, joints, 4], root [H, 3], visible [H, joints]) of the last query")
       .def_property_readonly("frames_seen", [](const PyStream& s) { return s.stream_.frames_seen(); })
+      .def_property_readonly("_last_allocations",
+                             [](const PyStream& s) { return s.last_allocations_; })
       .def_property_readonly("history_frames",
                              [](const PyStream& s) { return s.stream_.history_frames(); })
       .def_property_readonly("latest_time", [](const PyStream& s) { return s.stream_.latest_time(); });

@@ -23,6 +23,8 @@ PYBIND11_MODULE(motron_sim, m) {
   py::register_exception<motron::Error>(m, "Error", PyExc_RuntimeError);
   m.attr("Error").attr("__doc__") =
       "A motron-sim error (bad file, field, checkpoint or argument); the message names the file.";
+  m.def("_allocations", &motron::python::allocations,
+        "heap allocations by the module's C++ code so far (for the tests)");
   motron::python::init_clip(m);
   motron::python::init_forecaster(m);
   motron::python::init_scenario(m);

@@ -1,38 +1,76 @@
-// motron-sim convert IN OUT.mclip [--fps HZ] [--phase N] [--mirror]: imports a motion file,
-// optionally resamples and mirrors it, and writes the binary clip format atomically.
+// motron-sim convert IN OUT.mclip|OUT.npz|OUT.bvh [--fps HZ] [--phase N] [--mirror]
+// [--mask MASK.csv]: imports a motion file, optionally resamples and mirrors it, and writes it
+// atomically in the format of OUT's extension: the binary clip format (.mclip), NumPy arrays
+// (.npz, sim/clip_npz.h) or BVH text (.bvh, sim/bvh_export.h). A visibility mask (--mask, the
+// augmented sets' CSV) goes into the .npz, or beside the .bvh as OUT.mask.csv.
 #include <cstdio>
 #include <string>
 
 #include "motron/clip_io.h"
 #include "motron/clip_ops.h"
 #include "motron/error.h"
+#include "motron/sim/bvh_export.h"
+#include "motron/sim/clip_npz.h"
 #include "motron/sim/mocap_import.h"
+#include "motron/visibility_mask.h"
 #include "verbs.h"
 
 namespace motron::cli {
 
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() > suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
 void add_convert_verb(CLI::App& app) {
-  CLI::App* cmd =
-      app.add_subcommand("convert", "Convert a motion file to the binary clip format (.mclip)");
-  static std::string in, out;
+  CLI::App* cmd = app.add_subcommand(
+      "convert", "Convert a motion file to .mclip (binary clip), .npz (NumPy) or .bvh");
+  static std::string in, out, mask_path;
   static double fps = 0;
   static int phase = 0;
   static bool mirror = false;
   cmd->add_option("IN", in, "motion file (.bvh, .txt, .mclip, optionally .gz)")->required();
-  cmd->add_option("OUT", out, "output .mclip file (written atomically)")->required();
+  cmd->add_option("OUT", out, "output .mclip, .npz or .bvh file (written atomically)")->required();
   cmd->add_option("--fps", fps, "resample to this rate (Hz); exact decimation when it divides");
   cmd->add_option("--phase", phase, "first source frame when decimating (default 0)");
   cmd->add_flag("--mirror", mirror, "mirror left/right in world space");
+  cmd->add_option("--mask", mask_path,
+                  "visibility mask CSV of IN (an augmented set's masks/NNNNN.mask.csv): stored "
+                  "in the .npz, or written beside the .bvh as OUT.mask.csv; not with "
+                  "--fps/--mirror or .mclip");
   cmd->callback([] {
-    if (out.size() < 6 || out.compare(out.size() - 6, 6, ".mclip") != 0)
-      throw Error(out + ": output file name must end in .mclip");
+    const bool npz = ends_with(out, ".npz"), bvh = ends_with(out, ".bvh");
+    if (!npz && !bvh && !ends_with(out, ".mclip"))
+      throw Error(out + ": output file name must end in .mclip, .npz or .bvh");
+    if (!mask_path.empty() && (fps > 0 || mirror || (!npz && !bvh)))
+      throw Error("convert: --mask is for an .npz or .bvh output without --fps or --mirror");
     Clip clip = sim::import_clip(in);
+    VisibilityMask mask;
+    if (!mask_path.empty()) mask = load_mask_csv(mask_path, clip.num_joints(), clip.num_frames());
     if (fps > 0) clip = resample(clip, fps, phase);
     if (mirror) clip = mirror_clip(clip);
-    save_clip(clip, out);
+    std::string extra = mirror ? ", mirrored" : "";
+    if (npz) {
+      sim::save_clip_npz(clip, mask_path.empty() ? nullptr : &mask, out);
+      if (!mask_path.empty()) extra += ", with its mask";
+    } else if (bvh) {
+      // The mask first: a .bvh that exists has its sidecar.
+      if (!mask_path.empty()) {
+        const std::string side = out.substr(0, out.size() - 4) + ".mask.csv";
+        write_file_atomically(side, format_mask_csv(mask, clip.fps));
+        extra += ", mask in " + side;
+      }
+      sim::save_bvh(clip, out);
+    } else {
+      save_clip(clip, out);
+    }
     std::printf("wrote %s: %s, %d joints, %d frames at %g Hz (%.3f s)%s\n", out.c_str(),
                 clip.skeleton.name.c_str(), clip.num_joints(), clip.num_frames(), clip.fps,
-                clip.duration(), mirror ? ", mirrored" : "");
+                clip.duration(), extra.c_str());
   });
 }
 

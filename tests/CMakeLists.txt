@@ -175,6 +175,10 @@ add_dependencies(test_cli_replay motron-sim)
 motron_add_test(test_cli_import SOURCES cli/test_cli_import.cc LIBS motron_forecasting)
 add_dependencies(test_cli_import motron-sim)
 
+# convert to .npz/.bvh, augment --format npz read by examples/python/read_augmented_npz.py.
+motron_add_test(test_cli_convert SOURCES cli/test_cli_convert.cc LIBS motron_sim)
+add_dependencies(test_cli_convert motron-sim)
+
 # scenarios/: configuration files, occlusion, robots, scenario runs, studies, augmentation.
 add_subdirectory(scenarios)
 

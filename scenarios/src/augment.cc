@@ -12,6 +12,8 @@
 #include "motron/clip_ops.h"
 #include "motron/error.h"
 #include "motron/model/train_rng.h"
+#include "motron/sim/bvh_export.h"
+#include "motron/sim/clip_npz.h"
 #include "motron/sim/mocap_import.h"
 #include "motron/sim/training_data.h"
 
@@ -50,12 +52,21 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
+// The item's files, relative to the set's folder. An .npz holds its mask (array `mask`).
+std::string clip_file(AugmentFormat f, const std::string& id) {
+  return "clips/" + id + "." + to_string(f);
+}
+std::string mask_file(AugmentFormat f, const std::string& id) {
+  return f == AugmentFormat::kNpz ? clip_file(f, id) : "masks/" + id + ".mask.csv";
+}
+
 std::string manifest_text(const AugmentSpec& spec, const AugmentResult& r) {
   std::string t;
   t += "# motron-sim augmented training set (docs/augmentation.md). Written last: a folder\n";
   t += "# with this file is complete.\n";
   t += "format: motron-augment\n";
   t += "version: 1\n";
+  t += "clip_format: " + std::string(to_string(spec.format)) + "\n";
   t += "spec_file: " + quoted(spec.path) + "\n";
   t += "overrides: [";
   for (size_t i = 0; i < spec.overrides.size(); ++i)
@@ -79,8 +90,8 @@ std::string manifest_text(const AugmentSpec& spec, const AugmentResult& r) {
   for (const AugmentItem& it : r.items) {
     t += "  - id: \"" + it.id + "\"\n";
     t += "    source: " + quoted(it.source) + "\n";
-    t += "    clip: clips/" + it.id + ".mclip\n";
-    t += "    mask: " + (it.has_mask ? "masks/" + it.id + ".mask.csv" : std::string("null")) + "\n";
+    t += "    clip: " + clip_file(spec.format, it.id) + "\n";
+    t += "    mask: " + (it.has_mask ? mask_file(spec.format, it.id) : std::string("null")) + "\n";
     t += "    copy: " + std::to_string(it.copy) + "\n";
     t += "    mirrored: " + std::string(it.mirrored ? "true" : "false") + "\n";
     t += "    yaw_deg: " + g9(it.yaw_deg) + "\n";
@@ -108,6 +119,22 @@ bool is_augmented_set(const fs::path& dir) {
 }
 
 }  // namespace
+
+AugmentFormat parse_augment_format(const std::string& name) {
+  if (name == "mclip") return AugmentFormat::kMclip;
+  if (name == "npz") return AugmentFormat::kNpz;
+  if (name == "bvh") return AugmentFormat::kBvh;
+  throw Error("augment: --format must be mclip, npz or bvh, not '" + name + "'");
+}
+
+const char* to_string(AugmentFormat format) {
+  switch (format) {
+    case AugmentFormat::kNpz: return "npz";
+    case AugmentFormat::kBvh: return "bvh";
+    case AugmentFormat::kMclip: break;
+  }
+  return "mclip";
+}
 
 Clip augment_transform(const Clip& clip, bool mirror, double scale, double yaw) {
   Clip c = mirror ? mirror_clip(clip) : clip;
@@ -148,7 +175,8 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
   try {
     if (!fs::create_directories(tmp / "clips", ec) && ec)
       throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
-    if (!spec.occlusion.empty() && !fs::create_directories(tmp / "masks", ec) && ec)
+    const bool mask_csv = !spec.occlusion.empty() && spec.format != AugmentFormat::kNpz;
+    if (mask_csv && !fs::create_directories(tmp / "masks", ec) && ec)
       throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
     TrainRng rng(spec.seed);
     for (size_t s = 0; s < clips.size(); ++s) {
@@ -174,14 +202,22 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
           it.frames = clip.num_frames();
           it.fps = clip.fps;
           const VisibilityMask mask = augment_mask(spec, clip, item_seed, &it);
-          save_clip(clip, (tmp / "clips" / (it.id + ".mclip")).string());
-          if (!spec.occlusion.empty()) {
-            it.has_mask = true;
+          it.has_mask = !spec.occlusion.empty();
+          const std::string clip_path = (tmp / clip_file(spec.format, it.id)).string();
+          switch (spec.format) {
+            case AugmentFormat::kMclip: save_clip(clip, clip_path); break;
+            case AugmentFormat::kNpz:
+              sim::save_clip_npz(clip, it.has_mask ? &mask : nullptr, clip_path);
+              break;
+            case AugmentFormat::kBvh: sim::save_bvh(clip, clip_path); break;
+          }
+          if (it.has_mask) {
             it.occluded_fraction = mask_occluded_fraction(mask, clip.skeleton);
             fraction_sum += it.occluded_fraction;
             ++masked;
-            write_file_atomically((tmp / "masks" / (it.id + ".mask.csv")).string(),
-                                  format_mask_csv(mask, clip.fps));
+            if (mask_csv)
+              write_file_atomically((tmp / mask_file(spec.format, it.id)).string(),
+                                    format_mask_csv(mask, clip.fps));
           }
           r.frames += it.frames;
           if (log)

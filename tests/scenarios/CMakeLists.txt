@@ -79,3 +79,7 @@ target_include_directories(test_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
 motron_add_test(test_sequence_workcell SOURCES test_sequence_workcell.cc LIBS motron_scenarios)
 target_include_directories(test_sequence_workcell PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
   ${CMAKE_SOURCE_DIR}/scenarios/src)
+
+# augment --format mclip|npz|bvh: the same clips and masks in every format, the manifest.
+motron_add_test(test_augment_formats SOURCES test_augment_formats.cc LIBS motron_scenarios)
+target_include_directories(test_augment_formats PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -44,6 +44,12 @@ struct AugmentOcclusion {
   RandomSensors sensors;  // with random_sensors
 };
 
+// File format of the written clips (`augment --format`, docs/augmentation.md): .mclip (what
+// `train` reads), .npz (NumPy, the mask inside; sim/clip_npz.h) or .bvh (mask CSV beside it).
+enum class AugmentFormat { kMclip, kNpz, kBvh };
+AugmentFormat parse_augment_format(const std::string& name);  // "mclip", "npz", "bvh"; throws
+const char* to_string(AugmentFormat format);
+
 struct AugmentSpec {
   std::string path;  // the spec file (messages, manifest)
   std::string text;  // its text (copied into the manifest)
@@ -61,6 +67,7 @@ struct AugmentSpec {
   // is drawn again (a sensor behind a wall or out of range teaches nothing), at most
   // kMaxMaskDraws times. Fixed sensors are taken as given.
   double max_occluded_fraction = 0.9;
+  AugmentFormat format = AugmentFormat::kMclip;  // set by --format, not a spec key
 };
 
 constexpr int kMaxMaskDraws = 32;

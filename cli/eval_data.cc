@@ -7,6 +7,7 @@
 #include "motron/clip_ops.h"
 #include "motron/error.h"
 #include "motron/sim/mocap_import.h"
+#include "motron/sim/training_data.h"
 
 namespace fs = std::filesystem;
 
@@ -46,6 +47,17 @@ std::vector<const Clip*> EvalData::clip_pointers() const {
   return out;
 }
 
+std::vector<const VisibilityMask*> EvalData::mask_pointers() const {
+  std::vector<const VisibilityMask*> out;
+  bool any = false;
+  for (const auto& m : masks) {
+    out.push_back(m.get());
+    any |= m != nullptr;
+  }
+  if (!any) out.clear();
+  return out;
+}
+
 std::vector<std::string> find_clip_files(const std::string& dir) {
   if (!fs::is_directory(dir)) throw Error(dir + ": not a folder");
   std::vector<std::string> out;
@@ -62,7 +74,19 @@ EvalData load_eval_data(const std::string& data_dir, const std::string& protocol
   int n = 0, stride = 0;
   const ProtocolKind kind = parse_protocol(protocol, &n, &stride);
   auto add_clip = [&](const std::string& path) {
-    d.clips.push_back(std::make_unique<Clip>(load_clip_at_rate(path, fps)));
+    Clip clip = sim::import_clip(path);
+    const std::string mask_path = sim::augmented_clip_mask_path(path);
+    std::unique_ptr<VisibilityMask> mask;
+    if (!mask_path.empty())
+      mask = std::make_unique<VisibilityMask>(
+          load_mask_csv(mask_path, clip.num_joints(), clip.num_frames()));
+    if (std::abs(clip.fps - fps) > 1e-9 * fps) {
+      const double step = clip.fps / fps;
+      clip = resample(clip, fps, 0);
+      if (mask) *mask = resample_mask(*mask, 0, step, clip.num_frames());
+    }
+    d.clips.push_back(std::make_unique<Clip>(std::move(clip)));
+    d.masks.push_back(std::move(mask));
     d.clip_paths.push_back(path);
     return int(d.clips.size()) - 1;
   };

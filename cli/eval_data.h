@@ -9,6 +9,7 @@
 
 #include "motron/clip.h"
 #include "motron/eval/windows.h"
+#include "motron/visibility_mask.h"
 
 namespace motron::cli {
 
@@ -18,11 +19,15 @@ Clip load_clip_at_rate(const std::string& path, double fps);
 struct EvalData {
   std::vector<std::unique_ptr<Clip>> clips;  // stable addresses
   std::vector<std::string> clip_paths;       // as found or as written in the CSV
+  // An augmented set's stored visibility masks at the evaluation rate (nearest frame), one per
+  // clip, null for a clip without one (evaluate --stored-masks).
+  std::vector<std::unique_ptr<VisibilityMask>> masks;
   std::vector<EvalWindow> windows;
   bool average_over_actions = true;  // H3.6M: mean of action curves; else pooled windows
   std::vector<std::string> missing;  // H3.6M: actions without any file, or subactions
 
   std::vector<const Clip*> clip_pointers() const;
+  std::vector<const VisibilityMask*> mask_pointers() const;  // empty when no clip has a mask
 };
 
 // Builds the windows of `protocol` ("h36m-256", "h36m-8", "stride:S" or a WINDOWS.csv path) over

@@ -7,7 +7,8 @@
 // error root_error_m of W-Mean, ML-mode, best-of-N and the baselines (zero velocity = the root
 // holds still, constant velocity = the root moves on at its last velocity).
 // With --occlusion P the history of every window is occluded by the node-dropout process of
-// training (validation "with occlusion", history_occlusion.h).
+// training (validation "with occlusion", history_occlusion.h); with --stored-masks by the masks
+// an augmented set stores with its clips (line of sight, for example).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -51,6 +52,7 @@ struct EvaluateArgs {
   std::vector<std::string> occlude_joints;  // a fixed set over the whole history
   int occluded_frames = -1;
   std::string occluded_input = "identity";
+  bool stored_masks = false;  // the data's stored masks (an augmented set)
 };
 
 // The reported horizons of spec 8 (80 ... 1000 ms), as steps at the model's rate.
@@ -142,11 +144,12 @@ void run_evaluate(const EvaluateArgs& a) {
     throw Error("evaluate: --checkpoint is required (or --baselines-only)");
   if (a.samples < 0 || a.samples == 1) throw Error("--samples must be 0 or at least 2");
   if (!(a.occlusion >= 0 && a.occlusion <= 1)) throw Error("--occlusion must be in [0, 1]");
-  if (a.occlusion > 0 && !a.occlude_joints.empty())
-    throw Error("evaluate: give --occlusion or --occlude-joints, not both");
+  if (int(a.occlusion > 0) + int(!a.occlude_joints.empty()) + int(a.stored_masks) > 1)
+    throw Error("evaluate: give one of --occlusion, --occlude-joints and --stored-masks");
   // The convention only matters for occluded joints of a Motron model.
   const bool occluded_input_used =
-      (a.occlusion > 0 || !a.occlude_joints.empty()) && !a.baselines_only && !a.checkpoint.empty();
+      (a.occlusion > 0 || !a.occlude_joints.empty() || a.stored_masks) && !a.baselines_only &&
+      !a.checkpoint.empty();
   if (a.occluded_input != "identity" && !occluded_input_used)
     std::fprintf(stderr,
                  "evaluate: --occluded-input has no effect without --occlusion and a "
@@ -208,6 +211,20 @@ void run_evaluate(const EvaluateArgs& a) {
   opt.occlusion_seed = window_seed(a.seed, 0x6F63636C75646564ull);
   opt.occluded_joints = a.occlude_joints;
   opt.occluded_frames = a.occluded_frames;
+  if (a.stored_masks) {
+    opt.stored_masks = data.mask_pointers();
+    if (opt.stored_masks.empty())
+      throw Error("evaluate: --stored-masks: no clip of " + a.data +
+                  " has a stored mask (make the set with motron-sim augment)");
+    size_t with = 0;
+    double hidden = 0;
+    for (const VisibilityMask* m : opt.stored_masks)
+      if (m) ++with, hidden += m->occluded_fraction();
+    std::fprintf(stderr,
+                 "evaluate: history occlusion: the stored masks of %zu of %zu clips (mean "
+                 "occluded fraction %.3f, static joints included)\n",
+                 with, opt.stored_masks.size(), hidden / double(with));
+  }
   if (!a.occlude_joints.empty())
     std::fprintf(stderr, "evaluate: history occlusion: %zu joints over all %d history frames\n",
                  a.occlude_joints.size(), history);
@@ -248,6 +265,10 @@ void run_evaluate(const EvaluateArgs& a) {
       {"samples", std::to_string(a.samples)},
       {"seed", std::to_string(a.seed)},
       {"occlusion_rate", fmt_number(a.occlusion)},
+      {"occlusion", a.stored_masks              ? "stored masks"
+                    : !a.occlude_joints.empty() ? "fixed joints"
+                    : a.occlusion > 0           ? "node dropout"
+                                                : "none"},
       {"occluded_input", occluded_input_used ? a.occluded_input : "n/a"},
       {"occluded_start", ckpt && !a.baselines_only ? ckpt->model.occluded_start : "n/a"},
       {"windows", std::to_string(total)},
@@ -309,6 +330,10 @@ void add_evaluate_verb(CLI::App& app) {
                   "(the value before the stretch fed to the encoder too, as the baselines)")
       ->check(CLI::IsMember({"identity", "last-seen"}))
       ->capture_default_str();
+  cmd->add_flag("--stored-masks", a->stored_masks,
+                "Occlude each window's history with the data's stored visibility masks (an "
+                "augmented set of motron-sim augment, e.g. line-of-sight sensors); scored like "
+                "--occlusion, the *_occluded rows being the joints hidden at the present frame");
   cmd->add_flag("--baselines-only", a->baselines_only,
                 "Score only the zero- and constant-velocity baselines (no checkpoint needed)");
   cmd->add_option("--fps", a->fps, "Model frame rate without a checkpoint (Hz)")

@@ -193,6 +193,10 @@ bool is_excluded(const std::string& file, const std::vector<std::string>& exclud
 
 }  // namespace
 
+std::string augmented_clip_mask_path(const std::string& clip_path) {
+  return stored_mask_path(clip_path);
+}
+
 std::vector<std::string> list_clip_files(const std::vector<std::string>& paths,
                                          const std::vector<std::string>& exclude, int* excluded) {
   std::vector<std::string> canon_exclude;

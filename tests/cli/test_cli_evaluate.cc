@@ -18,6 +18,7 @@
 #include "motron/model/model_setup.h"
 #include "motron/model/network.h"
 #include "motron/sim/mocap_import.h"
+#include "motron/visibility_mask.h"
 
 namespace motron::test {
 namespace {
@@ -137,6 +138,52 @@ TEST(CliEvaluate, OcclusionDelaysTheBaselinesLastSeenPose) {
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("--occlusion must be in [0, 1]"), std::string::npos) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/metrics.csv"));
+}
+
+// --stored-masks: an augmented set's masks occlude the windows' histories. RightUpLeg is hidden
+// over frames 20..29 only, so the window with present frame 29 (history 20..29) holds it at
+// frame 19 (10 frames of lag more), and the window with present frame 9 is not occluded.
+TEST(CliEvaluate, StoredMasksOccludeTheWindowsTheyCover) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = scratch_dir("cli_evaluate_stored_masks");
+  const std::string set = dir + "/set";
+  std::filesystem::create_directories(set + "/clips");
+  std::filesystem::create_directories(set + "/masks");
+  std::filesystem::rename(write_spin_clip(dir), set + "/clips/00000.mclip");
+  VisibilityMask m;
+  m.reset(60, h36m_skeleton().num_joints());
+  for (int f = 20; f < 30; ++f) m.at(f, 1) = 0;
+  std::ofstream(set + "/masks/00000.mask.csv") << format_mask_csv(m, 25);
+  std::ofstream(set + "/augment.yaml") << "format: motron-augment\nversion: 1\n";
+  std::ofstream(dir + "/W.csv") << "clip,start_frame\nclips/00000.mclip,0\nclips/00000.mclip,20\n";
+  const std::string base = "evaluate --baselines-only --data " + set + " --protocol " + dir +
+                           "/W.csv --history 10 --horizon-ms 200 ";
+  const CliRun r = run_cli(base + "--stored-masks --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("stored masks of 1 of 1 clips"), std::string::npos) << r.out;
+  const std::string csv = read_file(dir + "/out/metrics.csv");
+  // Occluded group: the second window only, RightUpLeg 0.1 rad per frame behind for 10 + t.
+  EXPECT_NEAR(csv_value(csv, "zero_velocity,average,80,angle_error_rad_occluded,"), 1.2, 1e-6);
+  EXPECT_EQ(csv_windows(csv, "zero_velocity,average,80,angle_error_rad_occluded,"), 1);
+  EXPECT_NEAR(csv_value(csv, "zero_velocity,average,80,mae_l2,"), (0.2 + 1.2) / 2, 1e-6);
+  EXPECT_NE(read_file(dir + "/out/metrics.json").find("\"occlusion\": \"stored masks\""),
+            std::string::npos);
+  // Without a mask there is nothing to follow; and one occlusion source at a time.
+  const std::string plain = dir + "/plain";
+  std::filesystem::create_directories(plain);
+  write_spin_clip(plain);
+  const CliRun none = run_cli("evaluate --baselines-only --data " + plain +
+                              " --protocol stride:7 --history 10 --horizon-ms 200 --stored-masks "
+                              "--out " +
+                              dir + "/none");
+  EXPECT_NE(none.status, 0);
+  EXPECT_NE(none.out.find("has a stored mask"), std::string::npos) << none.out;
+  const CliRun both = run_cli(base + "--stored-masks --occlusion 0.2 --out " + dir + "/both");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.out.find("one of --occlusion, --occlude-joints and --stored-masks"),
+            std::string::npos)
+      << both.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/both/metrics.csv"));
 }
 
 // --occluded-input reaches Motron: under full occlusion the identity and the last value seen

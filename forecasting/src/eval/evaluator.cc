@@ -56,7 +56,25 @@ PoseSequence window_history(const Clip& clip, const EvalWindow& win, const PoseF
   if (occ.empty()) return h;
   const int last_seen = win.present - occ.frames;
   const Quatd* seen = last_seen >= 0 ? &clip.rotation(last_seen, 0) : nullptr;
-  apply_history_occlusion(occ, f.occluded_input(), seen, &h);
+  if (occ.pattern.empty()) {
+    apply_history_occlusion(occ, f.occluded_input(), seen, &h);
+    return h;
+  }
+  // A stored mask reaches further back than a short history (a baseline's): each joint's value
+  // held at the history's start is its last sighting in the pattern before it, else the frame
+  // before the pattern, else the identity.
+  const int J = clip.num_joints();
+  const int rows_before = std::max(0, occ.frames - H);
+  std::vector<Quatd> held(size_t(J), quat_identity<double>());
+  for (int j = 0; j < J; ++j) {
+    int row = rows_before - 1;
+    while (row >= 0 && !occ.pattern[size_t(row) * J + j]) --row;
+    if (row >= 0)
+      held[size_t(j)] = clip.rotation(win.present - occ.frames + 1 + row, j);
+    else if (seen)
+      held[size_t(j)] = seen[j];
+  }
+  apply_history_occlusion(occ, f.occluded_input(), held.data(), &h);
   return h;
 }
 
@@ -240,17 +258,23 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
     const Skeleton& skel = clip.skeleton;
     const PoseSequence truth = slice_clip(clip, win.present + 1, T);
     const bool fixed = !options.occluded_joints.empty();
+    const bool stored = !options.stored_masks.empty();
+    if (stored && options.stored_masks.size() != clips.size())
+      throw Error("evaluate: one stored mask (or none) per clip expected");
+    const VisibilityMask* clip_mask = stored ? options.stored_masks[size_t(win.clip)] : nullptr;
     const HistoryOcclusion occ =
-        fixed ? fixed_history_occlusion(
-                    skel, options.occluded_frames < 0 ? occlusion_history : options.occluded_frames,
-                    options.occluded_joints)
+        clip_mask ? mask_history_occlusion(*clip_mask, skel, win.present, occlusion_history)
+        : fixed
+            ? fixed_history_occlusion(
+                  skel, options.occluded_frames < 0 ? occlusion_history : options.occluded_frames,
+                  options.occluded_joints)
         : options.occlusion_rate > 0
             ? draw_history_occlusion(skel, occlusion_history, options.occlusion_rate,
                                      window_seed(options.occlusion_seed, w))
             : HistoryOcclusion();
     for (const PoseForecaster* f : forecasters) {
       const Forecast fc = f->predict(window_history(clip, win, *f, occ), T);
-      if (options.occlusion_rate > 0 || fixed)
+      if (options.occlusion_rate > 0 || fixed || stored)
         score_occlusion_groups(skel, occ, *f, fc, truth, win.action, table);
       const bool root = options.root_position && f->predicts_root_position();
       const PointErrors pe = point_errors(skel, fc.point, truth);
@@ -297,8 +321,8 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
           const std::vector<PoseSequence> samples =
               fc.distribution->sample(options.samples, window_seed(options.seed, w));
           score_samples(skel, samples, truth, joints, T,
-                        options.occlusion_rate > 0 ? &occ : nullptr, root, f->name(), win.action,
-                        table);
+                        options.occlusion_rate > 0 || stored ? &occ : nullptr, root, f->name(),
+                        win.action, table);
         }
       }
     }

@@ -261,5 +261,97 @@ TEST(HistoryOcclusion, AFixedJointSetOverTheWholeHistory) {
   EXPECT_THROW(evaluate_windows({&c}, windows, {&zv}, opt, &marked), Error);
 }
 
+// evaluate --stored-masks: a window takes its part of the clip's stored mask (dynamic joints
+// only; the *_occluded group is what is hidden at the present frame), and the held value of a
+// baseline is each joint's own last sighting, which may lie inside the history.
+TEST(HistoryOcclusion, AStoredMaskGivesTheWindowItsOwnPattern) {
+  const Clip c = turning_clip(3, 30);
+  VisibilityMask m;
+  m.reset(30, 4);
+  for (int f = 12; f <= 14; ++f) m.at(f, 1) = 0;
+  for (int f = 15; f <= 17; ++f) m.at(f, 3) = 0;
+  m.at(16, 0) = 0;  // a static joint is not a node: ignored
+  const HistoryOcclusion occ = mask_history_occlusion(m, c.skeleton, 17, 8);  // frames 10..17
+  ASSERT_FALSE(occ.empty());
+  EXPECT_EQ(occ.frames, 8);
+  EXPECT_EQ(occ.joints, std::vector<int>({3}));  // hidden at the present frame
+  const PoseSequence raw = slice_clip(c, 10, 8);
+  PoseSequence id = raw, held = raw;
+  apply_history_occlusion(occ, OccludedInput::kIdentity, &c.rotation(9, 0), &id);
+  apply_history_occlusion(occ, OccludedInput::kHoldLastVisible, &c.rotation(9, 0), &held);
+  for (int f = 0; f < 8; ++f)
+    for (int j = 0; j < 4; ++j) {
+      const int frame = 10 + f;
+      const bool hidden1 = j == 1 && frame >= 12 && frame <= 14;
+      const bool hidden3 = j == 3 && frame >= 15;
+      EXPECT_EQ(id.visible[size_t(f) * 4 + j], hidden1 || hidden3 ? 0 : 1) << frame << " " << j;
+      if (!hidden1 && !hidden3) {
+        EXPECT_EQ(id.pose(f)[j], raw.pose(f)[j]);
+        EXPECT_EQ(held.pose(f)[j], raw.pose(f)[j]);
+        continue;
+      }
+      EXPECT_TRUE(is_identity(id.pose(f)[j]));
+      EXPECT_EQ(held.pose(f)[j], c.rotation(hidden1 ? 11 : 14, j)) << frame << " " << j;
+    }
+  // Hidden from before the window: the value before it (last_seen), or the identity without.
+  VisibilityMask early;
+  early.reset(30, 4);
+  for (int f = 5; f <= 17; ++f) early.at(f, 2) = 0;
+  const HistoryOcclusion e = mask_history_occlusion(early, c.skeleton, 17, 8);
+  PoseSequence before = raw, never = raw;
+  apply_history_occlusion(e, OccludedInput::kHoldLastVisible, &c.rotation(4, 0), &before);
+  apply_history_occlusion(e, OccludedInput::kHoldLastVisible, nullptr, &never);
+  for (int f = 0; f < 8; ++f) {
+    EXPECT_EQ(before.pose(f)[2], c.rotation(4, 2));
+    EXPECT_TRUE(is_identity(never.pose(f)[2]));
+  }
+  // A window the mask leaves whole, or whose only hidden joint is static, is not occluded.
+  EXPECT_TRUE(mask_history_occlusion(m, c.skeleton, 11, 8).empty());
+  EXPECT_TRUE(mask_history_occlusion(m, c.skeleton, 27, 8).empty());
+  // The window starts at the clip's first frame when the history is longer than the clip so far.
+  EXPECT_EQ(mask_history_occlusion(m, c.skeleton, 13, 50).frames, 14);
+  EXPECT_THROW(mask_history_occlusion(m, c.skeleton, 30, 8), Error);
+  VisibilityMask narrow;
+  narrow.reset(30, 3);
+  EXPECT_THROW(mask_history_occlusion(narrow, c.skeleton, 17, 8), Error);
+}
+
+TEST(HistoryOcclusion, StoredMasksScoreTheHiddenJointsInClosedForm) {
+  const Clip c = turning_clip(3, 80);
+  VisibilityMask m;
+  m.reset(80, 4);
+  std::vector<EvalWindow> windows;
+  for (int p : {30, 40, 50}) {
+    windows.push_back({0, p, "turning"});
+    for (int f = p - 2; f <= p; ++f) m.at(f, 3) = 0;  // J3 unseen for the last 3 frames
+  }
+  ZeroVelocityForecaster zv;
+  EvalOptions opt;
+  opt.steps = 4;
+  opt.occlusion_history = 25;
+  opt.stored_masks = {&m};
+  const auto avg = MetricTable::Average::kOverWindows;
+  MetricTable table;
+  evaluate_windows({&c}, windows, {&zv}, opt, &table);
+  for (int t = 1; t <= 4; ++t) {
+    // Zero velocity holds J3 at frame p - 3 (its last sighting); J3 turns 0.03 rad per frame.
+    EXPECT_NEAR(table.value("zero_velocity", "average", "angle_error_rad_occluded", t, avg),
+                0.03 * (3 + t), 1e-9)
+        << t;
+    // J1 and J2 are seen: 0.01 t and 0.02 t.
+    EXPECT_NEAR(table.value("zero_velocity", "average", "angle_error_rad_visible", t, avg),
+                0.015 * t, 1e-9)
+        << t;
+  }
+  // A clip without a mask is scored unoccluded; the list must match the clips.
+  MetricTable none;
+  opt.stored_masks = {nullptr};
+  evaluate_windows({&c}, windows, {&zv}, opt, &none);
+  EXPECT_NEAR(none.value("zero_velocity", "average", "angle_error_rad_visible", 1, avg),
+              (0.01 + 0.02 + 0.03) / 3, 1e-9);
+  opt.stored_masks = {&m, &m};
+  EXPECT_THROW(evaluate_windows({&c}, windows, {&zv}, opt, &none), Error);
+}
+
 }  // namespace
 }  // namespace motron

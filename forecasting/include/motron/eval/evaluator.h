@@ -67,6 +67,11 @@ struct EvalOptions {
   // 0 = none (the joints are only scored as the *_occluded group: the reference without
   // occlusion for the same joints).
   int occluded_frames = -1;
+  // Instead of both: each clip's stored visibility mask (an augmented set's masks at the
+  // evaluation rate, index as `clips`; null = that clip is not occluded), the window's history
+  // taken from it (mask_history_occlusion). Scored like occlusion_rate, the *_occluded rows
+  // being the joints hidden at the present frame. Empty = off.
+  std::vector<const VisibilityMask*> stored_masks;
 };
 
 // Called after each window with (windows done, total).
@@ -92,7 +97,8 @@ std::vector<double> root_position_errors(const PoseSequence& prediction, const P
 
 // The history forecaster `f` sees in window `win` under `occ` (empty = none): the clip's last
 // f.history_frames() frames up to the present, occluded in f's convention; a joint held by a
-// baseline keeps its value of frame present - k, or the identity if that is before the clip.
+// baseline keeps its value of frame present - k, or the identity if that is before the clip
+// (under a stored mask: its own last sighting, which may lie inside the mask's window).
 PoseSequence window_history(const Clip& clip, const EvalWindow& win, const PoseForecaster& f,
                             const HistoryOcclusion& occ);
 

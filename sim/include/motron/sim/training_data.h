@@ -30,6 +30,11 @@ std::vector<std::string> list_clip_files(const std::vector<std::string>& paths,
                                          const std::vector<std::string>& exclude = {},
                                          int* excluded = nullptr);
 
+// The stored visibility mask of a clip of an augmented set (DIR/clips/NAME.mclip with
+// DIR/augment.yaml and DIR/masks/NAME.mask.csv), or "" for a clip without one. Throws
+// motron::Error for an augment.yaml of an unknown format or version.
+std::string augmented_clip_mask_path(const std::string& clip_path);
+
 // The skeleton a config names: a built-in name (model_setup.h), "from-data" (the hierarchy of
 // the first clip file of train_data) or the path of a clip file.
 Skeleton resolve_model_skeleton(const ModelConfig& model, const TrainConfig& train);

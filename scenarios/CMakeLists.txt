@@ -29,6 +29,7 @@ add_library(motron_scenarios
   src/runner_setup.cc
   src/runner_stages.cc
   src/runner_outputs.cc
+  src/runner_session.cc
   src/contacts.cc
   src/run_render.cc
   src/study.cc

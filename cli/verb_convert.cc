@@ -2,7 +2,8 @@
 // [--mask MASK.csv]: imports a motion file, optionally resamples and mirrors it, and writes it
 // atomically in the format of OUT's extension: the binary clip format (.mclip), NumPy arrays
 // (.npz, sim/clip_npz.h) or BVH text (.bvh, sim/bvh_export.h). A visibility mask (--mask, the
-// augmented sets' CSV) goes into the .npz, or beside the .bvh as OUT.mask.csv.
+// augmented sets' CSV, or the mask of an .npz input) goes into the .npz, or beside the .bvh as
+// OUT.mask.csv.
 #include <cstdio>
 #include <string>
 
@@ -33,33 +34,53 @@ void add_convert_verb(CLI::App& app) {
   static double fps = 0;
   static int phase = 0;
   static bool mirror = false;
-  cmd->add_option("IN", in, "motion file (.bvh, .txt, .mclip, optionally .gz)")->required();
+  cmd->add_option("IN", in, "motion file (.bvh, .txt, .mclip, optionally .gz; or .npz)")
+      ->required();
   cmd->add_option("OUT", out, "output .mclip, .npz or .bvh file (written atomically)")->required();
   cmd->add_option("--fps", fps, "resample to this rate (Hz); exact decimation when it divides");
   cmd->add_option("--phase", phase, "first source frame when decimating (default 0)");
   cmd->add_flag("--mirror", mirror, "mirror left/right in world space");
   cmd->add_option("--mask", mask_path,
                   "visibility mask CSV of IN (an augmented set's masks/NNNNN.mask.csv): stored "
-                  "in the .npz, or written beside the .bvh as OUT.mask.csv; not with "
-                  "--fps/--mirror or .mclip");
+                  "in the .npz, or written beside the .bvh as OUT.mask.csv (resampled and "
+                  "mirrored with the clip)");
   cmd->callback([] {
     const bool npz = ends_with(out, ".npz"), bvh = ends_with(out, ".bvh");
     if (!npz && !bvh && !ends_with(out, ".mclip"))
       throw Error(out + ": output file name must end in .mclip, .npz or .bvh");
-    if (!mask_path.empty() && (fps > 0 || mirror || (!npz && !bvh)))
-      throw Error("convert: --mask is for an .npz or .bvh output without --fps or --mirror");
-    Clip clip = sim::import_clip(in);
+    if (!mask_path.empty() && !npz && !bvh)
+      throw Error("convert: --mask is for an .npz or .bvh output (.mclip holds no mask)");
+    // An .npz input (sim/clip_npz.h) brings its mask along, if it has one.
     VisibilityMask mask;
-    if (!mask_path.empty()) mask = load_mask_csv(mask_path, clip.num_joints(), clip.num_frames());
-    if (fps > 0) clip = resample(clip, fps, phase);
-    if (mirror) clip = mirror_clip(clip);
+    bool has_mask = false;
+    Clip clip = ends_with(in, ".npz") ? sim::load_clip_npz(in, &mask, &has_mask)
+                                      : sim::import_clip(in);
+    if (!mask_path.empty()) {
+      mask = load_mask_csv(mask_path, clip.num_joints(), clip.num_frames());
+      has_mask = true;
+    } else if (has_mask && !npz && !bvh) {
+      std::fprintf(stderr, "convert: %s: its visibility mask is not written (.mclip holds none)\n",
+                   in.c_str());
+      has_mask = false;
+    }
+    // The mask follows the clip: the nearest source frame of each resampled frame
+    // (resample's grid: source frame phase + i * fps_in / fps), then the mirror's joint swap.
+    if (fps > 0) {
+      const double step = clip.fps / fps;
+      clip = resample(clip, fps, phase);
+      if (has_mask) mask = resample_mask(mask, phase, step, clip.num_frames());
+    }
+    if (mirror) {
+      clip = mirror_clip(clip);
+      if (has_mask) mask = mirror_mask(mask, clip.skeleton);
+    }
     std::string extra = mirror ? ", mirrored" : "";
     if (npz) {
-      sim::save_clip_npz(clip, mask_path.empty() ? nullptr : &mask, out);
-      if (!mask_path.empty()) extra += ", with its mask";
+      sim::save_clip_npz(clip, has_mask ? &mask : nullptr, out);
+      if (has_mask) extra += ", with its mask";
     } else if (bvh) {
       // The mask first: a .bvh that exists has its sidecar.
-      if (!mask_path.empty()) {
+      if (has_mask) {
         const std::string side = out.substr(0, out.size() - 4) + ".mask.csv";
         write_file_atomically(side, format_mask_csv(mask, clip.fps));
         extra += ", mask in " + side;

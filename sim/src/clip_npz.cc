@@ -112,8 +112,9 @@ Clip clip_from_npz(const NpzArchive& a, const std::string& name, VisibilityMask*
   }
   clip.fps = npy_as_f64(get_shaped(a, "fps", name, {}), what(name, "fps"))[0];
   const std::string source =
-      npz_has(a, "source") ? npy_as_strings(npz_get(a, "source", name), what(name, "source"))[0]
-                           : std::string();
+      npz_has(a, "source")
+          ? npy_as_strings(get_shaped(a, "source", name, {}), what(name, "source"))[0]
+          : std::string();
   const std::vector<double> rot = npy_as_f64(rot_arr, what(name, "rotations"));
   const std::vector<double> root =
       npy_as_f64(get_shaped(a, "root_translation", name, {F, 3}), what(name, "root_translation"));

@@ -1,4 +1,5 @@
-// `motron-sim convert` to .npz and .bvh (by the output's extension, with --mask), and
+// `motron-sim convert` to .npz and .bvh (by the output's extension, with --mask or an .npz's
+// mask, resampled and mirrored with the clip), and
 // `motron-sim augment --format npz` read by examples/python/read_augmented_npz.py, run as a
 // user would run them.
 #include <gtest/gtest.h>
@@ -68,6 +69,17 @@ TEST(CliConvert, WritesNpzAndBvhByExtension) {
   r = run_cli("convert " + source_path(kWalk) + " " + dir + "/masked.bvh --mask " + csv);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(test::read_file(dir + "/masked.mask.csv"), test::read_file(csv));
+
+  // An .npz input brings its mask, resampled and mirrored with the clip; .mclip drops it.
+  r = run_cli("convert " + dir + "/masked.npz " + dir + "/m25.bvh --fps 25 --mirror");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Clip m25 = sim::import_clip(dir + "/m25.bvh");
+  const VisibilityMask want =
+      mirror_mask(resample_mask(mask, 0, 30.0 / 25.0, m25.num_frames()), clip.skeleton);
+  EXPECT_EQ(test::read_file(dir + "/m25.mask.csv"), format_mask_csv(want, 25));
+  r = run_cli("convert " + dir + "/masked.npz " + dir + "/back.mclip");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("its visibility mask is not written"), std::string::npos) << r.out;
 
   // Refusals.
   r = run_cli("convert " + source_path(kWalk) + " " + dir + "/walk.csv");

@@ -134,8 +134,16 @@ EOF
     $SUDO cp "$tmp" "$CONF"
     $SUDO chmod 0644 "$CONF"
     say "wrote $CONF ($NODE, CPUs=$cpus)"
+    if pid_alive "$(recorded_pid slurmctld)" slurmctld; then
+      say "note: the running daemons still use the previous slurm.conf; stop and start to apply it"
+    fi
   fi
   rm -f "$tmp"
+}
+
+show_log() {  # show_log NAME: the last lines of a daemon's log, on stderr
+  echo "slurm_local: last lines of $STATE/log/$1.log:" >&2
+  tail -n 12 "$STATE/log/$1.log" 2>/dev/null | sed 's/^/  /' >&2 || true
 }
 
 node_state() { sinfo -h -N -n "$NODE" -o %T 2>/dev/null | head -1 || true; }
@@ -151,7 +159,7 @@ start_daemon() {  # start_daemon NAME: slurmctld or slurmd, unless the recorded 
   $SUDO rm -f "$STATE/$name.pid"
   $SUDO env SLURM_CONF="$CONF" "/usr/sbin/$name" -f "$CONF"
   pid="$(wait_pidfile "$STATE/$name.pid" "$name")" || {
-    tail -20 "$STATE/log/$name.log" >&2 || true
+    show_log "$name"
     die "$name did not start (log: $STATE/log/$name.log)"
   }
   record "$name" "$pid"
@@ -182,9 +190,17 @@ cmd_start() {
           resumed=1
         fi ;;
     esac
+    local d
+    for d in slurmctld slurmd; do
+      if ! pid_alive "$(recorded_pid "$d")" "$d"; then
+        show_log "$d"
+        die "$d (pid $(recorded_pid "$d")) has exited (log: $STATE/log/$d.log)"
+      fi
+    done
     if [ "$(date +%s)" -ge "$deadline" ]; then
       echo "slurm_local: sinfo: $(sinfo -N 2>&1 | tail -3)" >&2
-      tail -15 "$STATE/log/slurmctld.log" "$STATE/log/slurmd.log" >&2 2>/dev/null || true
+      show_log slurmctld
+      show_log slurmd
       die "node $NODE is not idle after $TIMEOUT s (state: ${state:-no answer from sinfo}; logs in $STATE/log)"
     fi
     sleep 0.5

@@ -57,6 +57,21 @@ echo "$NODES" | grep -Eq '^(idle|mixed|allocated|completing)' ||
 say "Slurm at SLURM_CONF=$SLURM_CONF, node states: $(echo "$NODES" | tr '\n' ' ')"
 
 W="$BIN/test_scratch/slurm_study"
+# Jobs of an earlier run of this test that was killed (CTest's timeout) would write into $W:
+# cancel those (the jobs whose output goes under $W), and only those.
+active_stale() {
+  scontrol -o show job 2>/dev/null | grep -F "StdOut=$W/" |
+    grep -E 'JobState=(PENDING|RUNNING|COMPLETING|SUSPENDED|CONFIGURING|REQUEUED)' || true
+}
+STALE="$(active_stale | grep -o '^JobId=[0-9]*' | cut -d= -f2 | sort -u | tr '\n' ' ')"
+if [ -n "${STALE// /}" ]; then
+  say "cancelling jobs of an earlier run of this test: $STALE"
+  scancel $STALE || true
+  for i in $(seq 100); do
+    [ -n "$(active_stale)" ] || break
+    sleep 0.2
+  done
+fi
 rm -rf "$W"
 mkdir -p "$W"
 # The jobs run a private copy: each task and worker executes the program anew, and a rebuild of
@@ -80,6 +95,7 @@ on_exit() {
   fi
 }
 trap on_exit EXIT
+trap 'exit 1' INT TERM HUP
 
 # job_states JOB: the JobState of each of the job's records (one per array task), one a line;
 # "gone" when Slurm no longer knows the job (ended more than MinJobAge ago).

@@ -16,6 +16,7 @@
 # Waiting is polling `scontrol show job` until the job has ended, with a timeout
 # (MOTRON_SLURM_TEST_TIMEOUT seconds per wait, default 300).
 set -euo pipefail
+trap 'echo "FAIL: unexpected error (exit $?) at line $LINENO: $BASH_COMMAND"' ERR
 
 SRC="${1:?usage: test_slurm_study.sh SOURCE_DIR BINARY_DIR}"
 BIN="${2:?usage: test_slurm_study.sh SOURCE_DIR BINARY_DIR}"
@@ -63,7 +64,7 @@ active_stale() {
   scontrol -o show job 2>/dev/null | grep -F "StdOut=$W/" |
     grep -E 'JobState=(PENDING|RUNNING|COMPLETING|SUSPENDED|CONFIGURING|REQUEUED)' || true
 }
-STALE="$(active_stale | grep -o '^JobId=[0-9]*' | cut -d= -f2 | sort -u | tr '\n' ' ')"
+STALE="$(active_stale | grep -o '^JobId=[0-9]*' | cut -d= -f2 | sort -u | tr '\n' ' ' || true)"
 if [ -n "${STALE// /}" ]; then
   say "cancelling jobs of an earlier run of this test: $STALE"
   scancel $STALE || true

@@ -43,7 +43,9 @@ inline void put(double* dst, const Mat3d& m) {
 
 // Heap allocations by the module's C++ code so far (alloc_count.cc).
 extern std::atomic<long> g_allocations;
-inline long allocations() { return g_allocations.load(std::memory_order_relaxed); }
+inline long allocations() {
+  return g_allocations.load(std::memory_order_relaxed);
+}
 
 void init_clip(py::module_& m);
 void init_forecaster(py::module_& m);

@@ -23,9 +23,9 @@ py::array rotations_view(py::object owner) {
 py::array translation_view(py::object owner) {
   Clip& c = owner.cast<Clip&>();
   const py::ssize_t F = c.num_frames(), d = sizeof(double);
-  return py::array_t<double>({F, py::ssize_t(3)}, {3 * d, d},
-                             c.root_translation.empty() ? nullptr : c.root_translation.data()->data(),
-                             owner);
+  return py::array_t<double>(
+      {F, py::ssize_t(3)}, {3 * d, d},
+      c.root_translation.empty() ? nullptr : c.root_translation.data()->data(), owner);
 }
 
 std::string repr(const Clip& c) {
@@ -44,9 +44,10 @@ void init_clip(py::module_& m) {
       "joint's local rotation (joint 0's rotation is the root's world orientation). SI units, "
       "Z-up world, quaternions (w, x, y, z). `rotations` and `root_translation` are numpy views "
       "of the clip's storage (writing to them changes the clip).")
-      .def_property_readonly("source", [](const Clip& c) { return c.source; },
-                             "the file it was read from")
-      .def_property_readonly("fps", [](const Clip& c) { return c.fps; }, "frame rate (Hz)")
+      .def_property_readonly(
+          "source", [](const Clip& c) { return c.source; }, "the file it was read from")
+      .def_property_readonly(
+          "fps", [](const Clip& c) { return c.fps; }, "frame rate (Hz)")
       .def_property_readonly("num_frames", &Clip::num_frames)
       .def_property_readonly("num_joints", &Clip::num_joints)
       .def_property_readonly("duration", &Clip::duration, "num_frames / fps (s)")
@@ -68,14 +69,16 @@ void init_clip(py::module_& m) {
           "offsets",
           [](const Clip& c) {
             py::array_t<double> a({py::ssize_t(c.num_joints()), py::ssize_t(3)});
-            for (int j = 0; j < c.num_joints(); ++j) put(a.mutable_data(j, 0), c.skeleton.offsets[j]);
+            for (int j = 0; j < c.num_joints(); ++j)
+              put(a.mutable_data(j, 0), c.skeleton.offsets[j]);
             return a;
           },
           "rest offset of every joint from its parent (m, parent frame), [joints, 3]")
       .def_property_readonly(
           "is_static",
-          [](const Clip& c) { return std::vector<bool>(c.skeleton.is_static.begin(),
-                                                       c.skeleton.is_static.end()); },
+          [](const Clip& c) {
+            return std::vector<bool>(c.skeleton.is_static.begin(), c.skeleton.is_static.end());
+          },
           "per joint: static (never forecast)")
       .def_property_readonly(
           "dynamic_joints", [](const Clip& c) { return c.skeleton.dynamic_joints(); },

@@ -39,7 +39,8 @@ py::dict forecast_dict(const Forecast& f, const MotronMixture& mx, int J, double
   for (int t = 0; t < T; ++t) time_ms.mutable_data()[t] = (t + 1) * 1000.0 / fps;
   py::array_t<int> nodes(N);
   for (int n = 0; n < N; ++n) nodes.mutable_data()[n] = mx.node_joint[n];
-  py::array_t<double> mean({T, N, Z, py::ssize_t(4)}), cov({T, N, Z, py::ssize_t(3), py::ssize_t(3)});
+  py::array_t<double> mean({T, N, Z, py::ssize_t(4)}),
+      cov({T, N, Z, py::ssize_t(3), py::ssize_t(3)});
   py::array_t<double> w_mean({T, N, py::ssize_t(4)}), ml_mean({T, N, py::ssize_t(4)});
   const int ml = mx.ml_mode();
   double* pm = mean.mutable_data();
@@ -60,7 +61,8 @@ py::dict forecast_dict(const Forecast& f, const MotronMixture& mx, int J, double
   // Full-skeleton poses: the point estimate (W-Mean, static joints at the identity, root the
   // mixture mean) and the normalised mode means, as PoseForecaster returns them.
   py::array_t<double> point({T, py::ssize_t(J), py::ssize_t(4)}), point_root({T, py::ssize_t(3)});
-  py::array_t<double> modes({Z, T, py::ssize_t(J), py::ssize_t(4)}), modes_root({Z, T, py::ssize_t(3)});
+  py::array_t<double> modes({Z, T, py::ssize_t(J), py::ssize_t(4)}),
+      modes_root({Z, T, py::ssize_t(3)});
   for (int t = 0; t < T; ++t) {
     for (int j = 0; j < J; ++j) put(point.mutable_data(t, j, 0), f.point.pose(t)[j]);
     put(point_root.mutable_data(t, 0), f.point.root_translation[t]);
@@ -222,8 +224,8 @@ class PyForecaster {
     } else {
       auto v = visible.cast<py::array_t<uint8_t, py::array::c_style | py::array::forcecast>>();
       if (v.ndim() != 2 || v.shape(0) != Hn || v.shape(1) != Jn)
-        throw Error(path_ + ": visible must be [" + std::to_string(Hn) + ", " +
-                    std::to_string(Jn) + "], got " + shape_str(v));
+        throw Error(path_ + ": visible must be [" + std::to_string(Hn) + ", " + std::to_string(Jn) +
+                    "], got " + shape_str(v));
       hist_.visible.assign(v.data(), v.data() + size_t(Hn) * Jn);
       // Occluded joints enter as the forecaster takes them (as the streaming forecaster does):
       // the identity, or the last value seen in the window (the identity until first seen).
@@ -339,7 +341,8 @@ class PyStream {
   py::tuple history() const {
     const PoseSequence& h = stream_.history();
     const int H = h.frames(), J = h.joints;
-    py::array_t<double> q({py::ssize_t(H), py::ssize_t(J), py::ssize_t(4)}), p({py::ssize_t(H), py::ssize_t(3)});
+    py::array_t<double> q({py::ssize_t(H), py::ssize_t(J), py::ssize_t(4)}),
+        p({py::ssize_t(H), py::ssize_t(3)});
     py::array_t<uint8_t> v({py::ssize_t(H), py::ssize_t(J)});
     const std::vector<uint8_t>& hv = stream_.history_visibility();
     for (int f = 0; f < H; ++f) {
@@ -377,26 +380,29 @@ void init_forecaster(py::module_& m) {
            "occluded_input: how an occluded joint enters the network, 'identity' (what node "
            "dropout trains) or 'last_visible'")
       .def_property_readonly("checkpoint", [](const PyForecaster& f) { return f.path_; })
-      .def_property_readonly("fps", [](const PyForecaster& f) { return f.model_.fps; },
-                             "the model's frame rate (Hz)")
+      .def_property_readonly(
+          "fps", [](const PyForecaster& f) { return f.model_.fps; }, "the model's frame rate (Hz)")
       .def_property_readonly("history", &PyForecaster::H, "history frames H")
-      .def_property_readonly("horizon", [](const PyForecaster& f) { return f.model_.horizon; },
-                             "forecast steps T (at most)")
-      .def_property_readonly("modes", [](const PyForecaster& f) { return f.model_.latent; },
-                             "mixture components Z")
+      .def_property_readonly(
+          "horizon", [](const PyForecaster& f) { return f.model_.horizon; },
+          "forecast steps T (at most)")
+      .def_property_readonly(
+          "modes", [](const PyForecaster& f) { return f.model_.latent; }, "mixture components Z")
       .def_property_readonly("iteration", [](const PyForecaster& f) { return f.iteration_; })
       .def_property_readonly("predicts_root_position",
                              [](const PyForecaster& f) { return f.fc_->predicts_root_position(); })
       .def_property_readonly(
           "occluded_input",
           [](const PyForecaster& f) { return std::string(occluded_name(f.fc_->occluded_input())); })
-      .def_property_readonly("skeleton_name", [](const PyForecaster& f) { return f.skeleton_.name; })
+      .def_property_readonly("skeleton_name",
+                             [](const PyForecaster& f) { return f.skeleton_.name; })
       .def_property_readonly("skeleton_signature",
                              [](const PyForecaster& f) { return f.skeleton_.signature(); })
-      .def_property_readonly("joint_names", [](const PyForecaster& f) { return f.skeleton_.joints; })
-      .def_property_readonly("node_joints",
-                             [](const PyForecaster& f) { return f.skeleton_.dynamic_joints(); },
-                             "the network's nodes (skeleton joint indices)")
+      .def_property_readonly("joint_names",
+                             [](const PyForecaster& f) { return f.skeleton_.joints; })
+      .def_property_readonly(
+          "node_joints", [](const PyForecaster& f) { return f.skeleton_.dynamic_joints(); },
+          "the network's nodes (skeleton joint indices)")
       .def("predict", &PyForecaster::predict_clip, py::arg("clip"), py::arg("frame"),
            py::arg("steps") = py::none(),
            "The forecast from the H frames of `clip` ending at `frame`, counted at the model's "
@@ -453,12 +459,14 @@ void init_forecaster(py::module_& m) {
            "n futures from the last query's mixture")
       .def("history", &PyStream::history,
            "(rotations [H, joints, 4], root [H, 3], visible [H, joints]) of the last query")
-      .def_property_readonly("frames_seen", [](const PyStream& s) { return s.stream_.frames_seen(); })
+      .def_property_readonly("frames_seen",
+                             [](const PyStream& s) { return s.stream_.frames_seen(); })
       .def_property_readonly("_last_allocations",
                              [](const PyStream& s) { return s.last_allocations_; })
       .def_property_readonly("history_frames",
                              [](const PyStream& s) { return s.stream_.history_frames(); })
-      .def_property_readonly("latest_time", [](const PyStream& s) { return s.stream_.latest_time(); });
+      .def_property_readonly("latest_time",
+                             [](const PyStream& s) { return s.stream_.latest_time(); });
 }
 
 }  // namespace motron::python

@@ -85,9 +85,10 @@ py::dict run_dict(const scenarios::Scenario& s, const scenarios::RunOptions& o,
     horizon.mutable_data()[i] = row.horizon_ms;
     value.mutable_data()[i] = row.value;
     count.mutable_data()[i] = row.count;
-    metrics[py::make_tuple(row.metric, row.horizon_ms >= 0 ? py::object(py::int_(row.horizon_ms))
-                                                            : py::object(py::none()),
-                           row.group)] = number(row.value);
+    metrics[py::make_tuple(
+        row.metric,
+        row.horizon_ms >= 0 ? py::object(py::int_(row.horizon_ms)) : py::object(py::none()),
+        row.group)] = number(row.value);
   }
   py::dict table;
   table["metric"] = metric;
@@ -103,7 +104,6 @@ py::dict run_dict(const scenarios::Scenario& s, const scenarios::RunOptions& o,
   return out;
 }
 
-
 // motron_sim.Scenario: the step-wise environment over ScenarioSession, with Gymnasium's
 // signatures (reset(seed) -> (obs, info), step(action) -> (obs, reward, terminated, truncated,
 // info)) and no dependency on Gymnasium.
@@ -111,7 +111,9 @@ class PyScenario {
  public:
   PyScenario(const std::string& path, std::vector<std::string> overrides, const py::object& out_dir,
              bool render, double contact_penalty, double success_bonus)
-      : path_(path), overrides_(std::move(overrides)), contact_penalty_(contact_penalty),
+      : path_(path),
+        overrides_(std::move(overrides)),
+        contact_penalty_(contact_penalty),
         success_bonus_(success_bonus) {
     base_ = scenarios::load_scenario(path_, overrides_);
     if (!out_dir.is_none()) opt_.out_dir = fspath(out_dir);
@@ -141,7 +143,8 @@ class PyScenario {
     if (!action.is_none()) {
       auto arr = py::array_t<double, py::array::forcecast>::ensure(action);
       if (!arr || arr.size() != 1)
-        throw Error(path_ + ": the action is one speed scale in [0, 1] (or None: the safety layer)");
+        throw Error(path_ +
+                    ": the action is one speed scale in [0, 1] (or None: the safety layer)");
       a = arr.data()[0];
       scale = &a;
     }
@@ -319,8 +322,9 @@ void init_scenario(py::module_& m) {
       "the end with None it is run_scenario. Reward: task error removed this step (m) minus "
       "contact_penalty per step in contact, plus success_bonus when the task is done. The last "
       "step's info holds summary, results and results_csv as run_scenario returns them.")
-      .def(py::init([](const py::object& path, const py::object& overrides, const py::object& out_dir,
-                       bool render, double contact_penalty, double success_bonus) {
+      .def(py::init([](const py::object& path, const py::object& overrides,
+                       const py::object& out_dir, bool render, double contact_penalty,
+                       double success_bonus) {
              return std::make_unique<PyScenario>(fspath(path), overrides_of(overrides), out_dir,
                                                  render, contact_penalty, success_bonus);
            }),
@@ -330,21 +334,21 @@ void init_scenario(py::module_& m) {
       .def(
           "reset",
           [](PyScenario& s, const py::object& seed, const py::object&) { return s.reset(seed); },
-          py::arg("seed") = py::none(), py::kw_only(),
-           py::arg("options") = py::none(),
-           "Starts an episode (the scenario's seed, or `seed`): (observation, info)")
+          py::arg("seed") = py::none(), py::kw_only(), py::arg("options") = py::none(),
+          "Starts an episode (the scenario's seed, or `seed`): (observation, info)")
       .def("step", &PyScenario::step, py::arg("action") = py::none(),
            "One control step: (observation, reward, terminated, truncated, info)")
       .def("close", [](PyScenario& s) { s.session_.reset(); })
-      .def_property_readonly("max_steps",
-                             [](const PyScenario& s) {
-                               return std::max(1L, long(std::floor(s.base_.duration_s *
-                                                                   s.base_.control_rate + 1e-9)));
-                             })
+      .def_property_readonly(
+          "max_steps",
+          [](const PyScenario& s) {
+            return std::max(1L, long(std::floor(s.base_.duration_s * s.base_.control_rate + 1e-9)));
+          })
       .def_property_readonly("control_period_s",
                              [](const PyScenario& s) { return 1.0 / s.base_.control_rate; })
       .def_property_readonly("name", [](const PyScenario& s) { return s.base_.name; })
-      .def_property_readonly("action_range", [](const PyScenario&) { return py::make_tuple(0.0, 1.0); });
+      .def_property_readonly("action_range",
+                             [](const PyScenario&) { return py::make_tuple(0.0, 1.0); });
 }
 
 }  // namespace motron::python

@@ -1,7 +1,7 @@
 """CTest entry of the Python tests: `python3 -m pytest` on this folder.
 
-Without numpy or pytest it exits 77 (CTest's skip code for this test), except under CI (CI or
-MOTRON_REQUIRE_DATA set, not 0/false), where a missing prerequisite fails.
+Without numpy, pytest or the built module it exits 77 (CTest's skip code for this test), except
+under CI (CI or MOTRON_REQUIRE_DATA set, not 0/false), where a missing prerequisite fails.
 """
 import os
 import sys
@@ -17,13 +17,14 @@ def required():
 
 def main():
     missing = []
-    for mod in ("numpy", "pytest"):
+    for mod in ("numpy", "pytest", "motron_sim"):
         try:
             __import__(mod)
         except ImportError:
             missing.append(mod)
     if missing:
-        msg = "python tests: missing " + ", ".join(missing) + " (apt-get install python3-numpy python3-pytest)"
+        msg = ("python tests: missing " + ", ".join(missing) +
+               " (apt-get install python3-numpy python3-pytest; build the target motron_sim_py)")
         if required():
             print(msg + " -- required under CI / MOTRON_REQUIRE_DATA=1", file=sys.stderr)
             return 1

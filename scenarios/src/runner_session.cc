@@ -13,8 +13,7 @@ namespace motron::scenarios {
 using namespace runner;
 
 struct ScenarioSession::Impl {
-  Impl(const Scenario& s, const RunOptions& o)
-      : opt(o), st(s), r(st, opt, Clock::now()) {}
+  Impl(const Scenario& s, const RunOptions& o) : opt(o), st(s), r(st, opt, Clock::now()) {}
   RunOptions opt;
   Setup st;
   RunState r;
@@ -77,27 +76,69 @@ void ScenarioSession::step(const double* scale) {
   write_outputs(r);
 }
 
-bool ScenarioSession::finished() const { return impl_->finished; }
-bool ScenarioSession::success() const { return impl_->r.out.success; }
-long ScenarioSession::step_index() const { return impl_->r.k; }
-long ScenarioSession::max_steps() const { return impl_->r.steps; }
-double ScenarioSession::time_s() const { return impl_->r.t; }
-double ScenarioSession::control_period_s() const { return impl_->r.dt; }
-const Scenario& ScenarioSession::scenario() const { return impl_->st.s; }
-const Skeleton& ScenarioSession::skeleton() const { return impl_->st.clip.skeleton; }
-bool ScenarioSession::delivered() const { return impl_->r.delivered; }
-const Observation& ScenarioSession::observation() const { return impl_->r.obs; }
-const std::vector<Vec3d>& ScenarioSession::observed_world() const { return impl_->r.obs_world; }
-const std::vector<Quatd>& ScenarioSession::true_local() const { return impl_->r.local; }
-const Vec3d& ScenarioSession::true_root() const { return impl_->r.root; }
-const std::vector<Vec3d>& ScenarioSession::true_world() const { return impl_->r.true_world; }
-const Forecast* ScenarioSession::forecast() const { return impl_->r.forecast; }
-double ScenarioSession::forecast_present_s() const { return impl_->r.forecast_present; }
-bool ScenarioSession::forecast_padded() const { return impl_->r.forecast_padded; }
-const SafetyDecision& ScenarioSession::decision() const { return impl_->r.dec; }
-double ScenarioSession::distance_m() const { return impl_->r.dist_now; }
-double ScenarioSession::task_error_m() const { return impl_->task_error; }
-long ScenarioSession::contact_steps() const { return impl_->r.tally.contact_steps; }
+bool ScenarioSession::finished() const {
+  return impl_->finished;
+}
+bool ScenarioSession::success() const {
+  return impl_->r.out.success;
+}
+long ScenarioSession::step_index() const {
+  return impl_->r.k;
+}
+long ScenarioSession::max_steps() const {
+  return impl_->r.steps;
+}
+double ScenarioSession::time_s() const {
+  return impl_->r.t;
+}
+double ScenarioSession::control_period_s() const {
+  return impl_->r.dt;
+}
+const Scenario& ScenarioSession::scenario() const {
+  return impl_->st.s;
+}
+const Skeleton& ScenarioSession::skeleton() const {
+  return impl_->st.clip.skeleton;
+}
+bool ScenarioSession::delivered() const {
+  return impl_->r.delivered;
+}
+const Observation& ScenarioSession::observation() const {
+  return impl_->r.obs;
+}
+const std::vector<Vec3d>& ScenarioSession::observed_world() const {
+  return impl_->r.obs_world;
+}
+const std::vector<Quatd>& ScenarioSession::true_local() const {
+  return impl_->r.local;
+}
+const Vec3d& ScenarioSession::true_root() const {
+  return impl_->r.root;
+}
+const std::vector<Vec3d>& ScenarioSession::true_world() const {
+  return impl_->r.true_world;
+}
+const Forecast* ScenarioSession::forecast() const {
+  return impl_->r.forecast;
+}
+double ScenarioSession::forecast_present_s() const {
+  return impl_->r.forecast_present;
+}
+bool ScenarioSession::forecast_padded() const {
+  return impl_->r.forecast_padded;
+}
+const SafetyDecision& ScenarioSession::decision() const {
+  return impl_->r.dec;
+}
+double ScenarioSession::distance_m() const {
+  return impl_->r.dist_now;
+}
+double ScenarioSession::task_error_m() const {
+  return impl_->task_error;
+}
+long ScenarioSession::contact_steps() const {
+  return impl_->r.tally.contact_steps;
+}
 
 void ScenarioSession::robot_state(std::vector<double>* qpos, std::vector<double>* qvel) const {
   const RobotBinding& rb = impl_->st.scene->robot();

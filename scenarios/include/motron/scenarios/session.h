@@ -35,16 +35,16 @@ class ScenarioSession {
 
   bool finished() const;
   bool success() const;
-  long step_index() const;      // the current control step k (steps done once finished)
-  long max_steps() const;       // control steps of the scenario's duration
-  double time_s() const;        // scenario time of the current step
+  long step_index() const;  // the current control step k (steps done once finished)
+  long max_steps() const;   // control steps of the scenario's duration
+  double time_s() const;    // scenario time of the current step
   double control_period_s() const;
 
   // At the current step's decision point:
   const Scenario& scenario() const;
   const Skeleton& skeleton() const;
-  bool delivered() const;                      // an observation has reached the robot
-  const Observation& observation() const;      // the latest delivered (held after a drop)
+  bool delivered() const;                            // an observation has reached the robot
+  const Observation& observation() const;            // the latest delivered (held after a drop)
   const std::vector<Vec3d>& observed_world() const;  // its joints in the world (FK)
   const std::vector<Quatd>& true_local() const;      // the human's true pose
   const Vec3d& true_root() const;
@@ -53,9 +53,9 @@ class ScenarioSession {
   double forecast_present_s() const;
   bool forecast_padded() const;
   const SafetyDecision& decision() const;  // the safety layer's
-  double distance_m() const;    // human–robot distance outside the handover zone
-  double task_error_m() const;  // the task's error against the truth (before physics)
-  long contact_steps() const;   // control steps with a human–robot contact so far
+  double distance_m() const;               // human–robot distance outside the handover zone
+  double task_error_m() const;             // the task's error against the truth (before physics)
+  long contact_steps() const;              // control steps with a human–robot contact so far
   // The robot's joint positions and velocities (its qpos/dof addresses, model order).
   void robot_state(std::vector<double>* qpos, std::vector<double>* qvel) const;
 

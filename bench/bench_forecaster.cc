@@ -5,10 +5,14 @@
 //   *Position          the same for the simulator's model (dynamic root + position node).
 //   BM_Sample1000      drawing 1000 sampled trajectories (spec 5.2) for one input, after the
 //                      forecast (Arg 0) or including it (Arg 1).
+//   BM_FmaPeak         the core's FP32 multiply-add peak, measured (the reference of peak_frac).
 // Counters: GFLOP per query (forward GEMM/mixing flops, counted analytically), achieved
-// GFLOP/s and its fraction of a nominal 40 GFLOP/s per-core peak; samples/s for training.
+// GFLOP/s and its fraction (peak_frac) of the single-core FMA peak measured by
+// measured_peak_gflops(); samples/s for training.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <random>
 #include <vector>
 
@@ -20,8 +24,70 @@
 namespace motron {
 namespace {
 
-constexpr double kPeakGflops = 40.0;
 constexpr int kH = 50, kT = 25;
+
+// Independent multiply-add chains over one SIMD register width each: enough chains to cover the
+// FMA latency on every pipe (4 cycles x 2 pipes on Zen 4 and most x86 cores), few enough to stay
+// in registers (12 vectors + 2 constants of the 16 AVX2 or 32 AVX-512 registers). The compiler
+// turns acc * a + b into vector FMAs (-O3, -march=native, GCC's default -ffp-contract=fast).
+#if defined(__AVX512F__)
+constexpr int kFmaWidth = 16;
+#else
+constexpr int kFmaWidth = 8;
+#endif
+constexpr int kFmaChains = 12;
+
+// Runs `iterations` rounds of every chain; returns the flops done (2 per multiply-add).
+double fma_kernel(long iterations, float* out) {
+  alignas(64) float acc[kFmaChains][kFmaWidth];
+  for (int c = 0; c < kFmaChains; ++c)
+    for (int w = 0; w < kFmaWidth; ++w) acc[c][w] = 1e-3f * float(c * kFmaWidth + w);
+  const float a = 0.9999999f, b = 1e-7f;
+  for (long i = 0; i < iterations; ++i)
+    for (int c = 0; c < kFmaChains; ++c)
+      for (int w = 0; w < kFmaWidth; ++w) acc[c][w] = acc[c][w] * a + b;
+  float sum = 0;
+  for (int c = 0; c < kFmaChains; ++c)
+    for (int w = 0; w < kFmaWidth; ++w) sum += acc[c][w];
+  *out = sum;
+  return 2.0 * kFmaChains * kFmaWidth * double(iterations);
+}
+
+// The single-core FP32 FMA peak in GFLOP/s, measured once per process: the best of five
+// 50 ms runs of fma_kernel (the best, because interference only ever slows a run down).
+double measured_peak_gflops() {
+  static const double peak = [] {
+    float sink = 0;
+    fma_kernel(1000000, &sink);  // warm-up: clocks up, pages in
+    double best = 0;
+    for (int r = 0; r < 5; ++r) {
+      long n = 1000000;
+      double flops = 0, seconds = 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      while (seconds < 0.05) {
+        flops += fma_kernel(n, &sink);
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+      best = std::max(best, flops / seconds * 1e-9);
+    }
+    benchmark::DoNotOptimize(sink);
+    return best;
+  }();
+  return peak;
+}
+
+void BM_FmaPeak(benchmark::State& state) {
+  float sink = 0;
+  double flops = 0;
+  for (auto _ : state) {
+    flops += fma_kernel(100000, &sink);
+    benchmark::DoNotOptimize(sink);
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsRate);
+  state.counters["simd_width"] = kFmaWidth;
+  state.counters["peak_gflops_used"] = measured_peak_gflops();  // the peak_frac reference
+}
+BENCHMARK(BM_FmaPeak);
 
 // Multiply-add flops (2 per MAC) of one forward pass per batch element.
 double forward_flops(const NetShape& s, int H, int T) {
@@ -70,8 +136,8 @@ void set_flop_counters(benchmark::State& state, double flops_per_query, double q
   state.counters["GFLOP/query"] = flops_per_query * 1e-9;
   state.counters["GFLOP/s"] =
       benchmark::Counter(flops_per_query * queries * 1e-9, benchmark::Counter::kIsRate);
-  state.counters["peak_frac"] = benchmark::Counter(flops_per_query * queries * 1e-9 / kPeakGflops,
-                                                   benchmark::Counter::kIsRate);
+  state.counters["peak_frac"] = benchmark::Counter(
+      flops_per_query * queries * 1e-9 / measured_peak_gflops(), benchmark::Counter::kIsRate);
 }
 
 void forecast_bench(benchmark::State& state, bool position) {

@@ -385,9 +385,10 @@ uint64_t parse_hex_field(const std::string& text, const char* field, size_t min,
       text.size() >= min && text.size() <= max &&
       std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isxdigit(c) != 0; });
   if (!hex)
-    throw Error(where + ": not a study plan (an input's " + field + " '" + text + "' is not " +
-                (min == max ? std::to_string(max) : "1 to " + std::to_string(max)) +
-                " hexadecimal digits)");
+    throw Error(
+        where + ": not a study plan (an input's " + field + " '" + text + "' is not " +
+        (min == max ? std::to_string(max) : std::to_string(min) + " to " + std::to_string(max)) +
+        " hexadecimal digits)");
   return std::stoull(text, nullptr, 16);
 }
 

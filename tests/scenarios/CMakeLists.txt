@@ -83,3 +83,8 @@ target_include_directories(test_sequence_workcell PRIVATE ${CMAKE_CURRENT_SOURCE
 # augment --format mclip|npz|bvh: the same clips and masks in every format, the manifest.
 motron_add_test(test_augment_formats SOURCES test_augment_formats.cc LIBS motron_scenarios)
 target_include_directories(test_augment_formats PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# The step-wise run (session.h, behind the Python module's Scenario): run_scenario's files byte
+# for byte with the layer's decisions, a replaced speed scale, the end on success.
+motron_add_test(test_scenario_session SOURCES test_scenario_session.cc LIBS motron_scenarios)
+target_include_directories(test_scenario_session PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -14,7 +14,8 @@
 # and jobs' SlurmUser root. `start` is idempotent (running -> ok); `stop` ends exactly the
 # processes whose pids `start` recorded (an already running munged is used, not restarted or
 # stopped). Environment: MOTRON_SLURM_DIR, MOTRON_SLURM_TIMEOUT (seconds to wait for the node to
-# become idle, default 60), MOTRON_SLURM_PORT (slurmctld port, default 6817; slurmd uses +1).
+# become idle, default 60), MOTRON_SLURM_PORT (slurmctld port, default 6817; slurmd uses +1),
+# MOTRON_SLURM_ADDR (the node's address; default: what `hostname -s` resolves to, else 127.0.0.1).
 set -euo pipefail
 
 STATE="${MOTRON_SLURM_DIR:-/tmp/motron-slurm}"
@@ -51,8 +52,8 @@ recorded_pid() {  # recorded_pid NAME: the pid `start` recorded for NAME, if any
 record() { echo "$1 $2" >> "$PIDS"; say "started $1 (pid $2)"; }
 # wait_pidfile FILE NAME: the pid a daemon wrote to FILE, once it runs (10 s at most).
 wait_pidfile() {
-  local i p
-  for i in $(seq 100); do
+  local p
+  for _ in $(seq 100); do
     p="$(cat "$1" 2>/dev/null || true)"
     if pid_alive "$p" "$2"; then echo "$p"; return 0; fi
     sleep 0.1
@@ -85,8 +86,7 @@ start_munge() {
   local pid
   pid="$(wait_pidfile /run/munge/munged.pid munged)" || die "munged did not start (see /var/log/munge/munged.log)"
   record munged "$pid"
-  local i
-  for i in $(seq 50); do munge_works && return 0; sleep 0.1; done
+  for _ in $(seq 50); do munge_works && return 0; sleep 0.1; done
   die "munged runs (pid $pid) but munge -n | unmunge fails (see /var/log/munge/munged.log)"
 }
 
@@ -95,12 +95,19 @@ write_conf() {
   cpus="$(nproc)"
   $SUDO mkdir -p "$STATE/ctld" "$STATE/spool" "$STATE/log"
   # Written as the invoking user into a temporary file, then moved into place.
+  # The node's address: MOTRON_SLURM_ADDR, else what `hostname -s` resolves to, else loopback.
+  local addr="${MOTRON_SLURM_ADDR:-}" ctld_host="$NODE" node_addr=""
+  if [ -z "$addr" ] && ! getent hosts "$NODE" >/dev/null; then
+    addr=127.0.0.1
+    say "$NODE does not resolve (getent hosts); the daemons use $addr"
+  fi
+  if [ -n "$addr" ]; then ctld_host="$NODE($addr)"; node_addr=" NodeAddr=$addr"; fi
   local tmp
   tmp="$(mktemp)"
   cat > "$tmp" <<EOF
 # Written by scripts/slurm_local.sh: a one-node cluster on $NODE.
 ClusterName=motron-local
-SlurmctldHost=$NODE
+SlurmctldHost=$ctld_host
 SlurmctldPort=$PORT
 SlurmdPort=$((PORT + 1))
 SlurmUser=root
@@ -127,7 +134,7 @@ MinJobAge=30
 KillWait=10
 SlurmctldTimeout=30
 SlurmdTimeout=60
-NodeName=$NODE CPUs=$cpus State=UNKNOWN
+NodeName=$NODE$node_addr CPUs=$cpus State=UNKNOWN
 PartitionName=local Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
 EOF
   if ! $SUDO cmp -s "$tmp" "$CONF" 2>/dev/null; then
@@ -212,11 +219,11 @@ cmd_start() {
 
 # stop_pid NAME PID: SIGTERM, then SIGKILL after 15 s.
 stop_pid() {
-  local name="$1" pid="$2" i
+  local name="$1" pid="$2"
   if ! pid_alive "$pid" "$name"; then say "$name (pid $pid) is not running"; return 0; fi
   say "stopping $name (pid $pid)"
   $SUDO kill -TERM "$pid" 2>/dev/null || true
-  for i in $(seq 150); do pid_alive "$pid" "$name" || return 0; sleep 0.1; done
+  for _ in $(seq 150); do pid_alive "$pid" "$name" || return 0; sleep 0.1; done
   say "$name (pid $pid) did not end after SIGTERM; SIGKILL"
   $SUDO kill -KILL "$pid" 2>/dev/null || true
 }
@@ -231,8 +238,7 @@ cmd_stop() {
     if [ -n "${jobs// /}" ]; then
       say "cancelling the local cluster's jobs: $jobs"
       $SUDO env SLURM_CONF="$CONF" scancel $jobs 2>/dev/null || true
-      local i
-      for i in $(seq 150); do [ -z "$(squeue -h -o %A 2>/dev/null)" ] && break; sleep 0.1; done
+      for _ in $(seq 150); do [ -z "$(squeue -h -o %A 2>/dev/null)" ] && break; sleep 0.1; done
     fi
   fi
   # The reverse order of starting: slurmd, slurmctld, munged.

@@ -68,7 +68,7 @@ STALE="$(active_stale | grep -o '^JobId=[0-9]*' | cut -d= -f2 | sort -u | tr '\n
 if [ -n "${STALE// /}" ]; then
   say "cancelling jobs of an earlier run of this test: $STALE"
   scancel $STALE || true
-  for i in $(seq 100); do
+  for _ in $(seq 100); do
     [ -n "$(active_stale)" ] || break
     sleep 0.2
   done

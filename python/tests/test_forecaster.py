@@ -295,3 +295,41 @@ def test_errors(ms, bandai, walk, tmp_path):
     f = ms.Forecaster(BANDAI_CKPT)
     with pytest.raises(ms.Error, match="predict"):
         f.sample(3)
+
+
+def test_last_visible_input(ms, walk):
+    f = ms.Forecaster(BANDAI_CKPT, occluded_input="last_visible")
+    assert f.occluded_input == "last_visible"
+    r = walk.resampled(f.fps)
+    vis = np.ones(21, dtype=bool)
+    s = f.stream()
+    for i in range(60):
+        if i >= 50:
+            vis[8] = False
+        s.observe(i / 25.0, r.rotations[i], r.root_translation[i], vis)
+    q = s.query()
+    hq, _, hv = s.history()
+    assert not hv[-1, 8]
+    np.testing.assert_allclose(hq[-1, 8], r.rotations[49, 8], atol=1e-12)  # held, not identity
+    # The same through predict() with the mask.
+    m = np.ones((50, 21), dtype=bool)
+    m[-10:, 8] = False
+    p = f.predict(r.rotations[10:60], r.root_translation[10:60], m)
+    np.testing.assert_allclose(p["mean"], q["mean"], atol=1e-12)
+
+
+def test_stream_and_predict_keep_their_own_distributions(ms, walk):
+    f = ms.Forecaster(BANDAI_CKPT)
+    f.predict(walk, 100)
+    a = f.sample(8, seed=1)
+    r = walk.resampled(f.fps)
+    s = f.stream()
+    for i in range(150, 200):
+        s.observe(i / 25.0, r.rotations[i], r.root_translation[i])
+    s.query()
+    sa = s.sample(8, seed=1)
+    b = f.sample(8, seed=1)
+    np.testing.assert_array_equal(a["rotations"], b["rotations"])
+    assert not np.array_equal(a["rotations"], sa["rotations"])
+    f.predict(walk, 120)
+    np.testing.assert_array_equal(s.sample(8, seed=1)["rotations"], sa["rotations"])

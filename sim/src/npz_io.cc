@@ -234,7 +234,7 @@ NpyArray pod_array(const char* descr, const std::vector<T>& v, std::vector<int64
   NpyArray a;
   a.descr = descr;
   a.shape = std::move(shape);
-  a.data.assign(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  if (!v.empty()) a.data.assign(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   return a;
 }
 
@@ -296,7 +296,7 @@ NpyArray npy_strings(const std::vector<std::string>& values, std::vector<int64_t
   a.shape = std::move(shape);
   a.data.assign(values.size() * width * 4, '\0');
   for (size_t i = 0; i < cps.size(); ++i)
-    std::memcpy(&a.data[i * width * 4], cps[i].data(), cps[i].size() * 4);
+    if (!cps[i].empty()) std::memcpy(&a.data[i * width * 4], cps[i].data(), cps[i].size() * 4);
   return a;
 }
 

@@ -317,5 +317,46 @@ TEST(NpzMalformed, TruncatedBadMagicAndBadHeadersNameTheFile) {
   EXPECT_NE(e.find(dir + "/absent.npz"), std::string::npos) << e;
 }
 
+// Random byte flips, truncations and header edits of a valid .npy and of a valid .npz: every
+// outcome is either a clip or a motron::Error, never a crash or another exception (run under
+// ASan/UBSan by CI).
+TEST(NpzMalformed, MutatedBytesFailCleanly) {
+  Clip clip = import_clip(test::source_path(kWalk));
+  clip.resize(3);
+  for (auto& q : clip.rotations) q = quat_identity<double>();
+  const std::string npz = encode_npz(clip_to_npz(clip, nullptr), "m.npz");
+  NpzArchive arrays = clip_to_npz(clip, nullptr);
+  std::mt19937 rng(7);
+  int errors = 0, clips = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string b = npz;
+    const int edits = 1 + int(rng() % 4);
+    for (int k = 0; k < edits; ++k) b[rng() % b.size()] = char(rng());
+    if (i % 5 == 0) b.resize(rng() % b.size());
+    try {
+      clip_from_npz(decode_npz(b, "m.npz"), "m.npz");
+      ++clips;
+    } catch (const Error&) {
+      ++errors;
+    }
+    // One array's .npy bytes mutated (header text included), inside an otherwise valid clip.
+    const size_t which = rng() % arrays.size();
+    std::string npy = encode_npy(arrays[which].second);
+    const size_t at = 8 + rng() % std::min<size_t>(npy.size() - 8, 128);
+    npy[at] = "0123456789(),' :<>|fiuUbTF{}\n"[rng() % 30];
+    if (i % 7 == 0) npy.resize(rng() % npy.size());
+    try {
+      NpzArchive a = arrays;
+      a[which].second = decode_npy(npy, "x.npy");
+      clip_from_npz(a, "x.npz");
+      ++clips;
+    } catch (const Error&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 1000);
+  EXPECT_EQ(errors + clips, 6000);
+}
+
 }  // namespace
 }  // namespace motron::sim

@@ -53,8 +53,8 @@ void add_convert_verb(CLI::App& app) {
     // An .npz input (sim/clip_npz.h) brings its mask along, if it has one.
     VisibilityMask mask;
     bool has_mask = false;
-    Clip clip = ends_with(in, ".npz") ? sim::load_clip_npz(in, &mask, &has_mask)
-                                      : sim::import_clip(in);
+    Clip clip =
+        ends_with(in, ".npz") ? sim::load_clip_npz(in, &mask, &has_mask) : sim::import_clip(in);
     if (!mask_path.empty()) {
       mask = load_mask_csv(mask_path, clip.num_joints(), clip.num_frames());
       has_mask = true;

@@ -15,8 +15,7 @@ const NpyArray& get_shaped(const NpzArchive& a, const std::string& key, const st
     for (size_t i = 0; i < shape.size(); ++i) want += (i ? ", " : "") + std::to_string(shape[i]);
     for (size_t i = 0; i < arr.shape.size(); ++i)
       got += (i ? ", " : "") + std::to_string(arr.shape[i]);
-    throw file_error(name, 0,
-                     "array '" + key + "' has shape " + got + "), expected " + want + ")");
+    throw file_error(name, 0, "array '" + key + "' has shape " + got + "), expected " + want + ")");
   }
   return arr;
 }
@@ -96,7 +95,8 @@ Clip clip_from_npz(const NpzArchive& a, const std::string& name, VisibilityMask*
     sk.parents.push_back(int(p));
   const std::vector<double> off =
       npy_as_f64(get_shaped(a, "offsets", name, {J, 3}), what(name, "offsets"));
-  for (int64_t j = 0; j < J; ++j) sk.offsets.emplace_back(off[3 * j], off[3 * j + 1], off[3 * j + 2]);
+  for (int64_t j = 0; j < J; ++j)
+    sk.offsets.emplace_back(off[3 * j], off[3 * j + 1], off[3 * j + 2]);
   for (int64_t s : npy_as_i64(get_shaped(a, "is_static", name, {J}), what(name, "is_static")))
     sk.is_static.push_back(s != 0);
   for (int64_t m : npy_as_i64(get_shaped(a, "mirror", name, {J}), what(name, "mirror")))

@@ -23,9 +23,9 @@ namespace {
 constexpr char kNpyMagic[6] = {'\x93', 'N', 'U', 'M', 'P', 'Y'};
 
 struct Dtype {
-  char order = 0;  // '<', '|', '>' or '='
-  char kind = 0;   // 'f', 'i', 'u', 'b', 'U'
-  size_t size = 0; // digits: bytes, or code points for 'U'
+  char order = 0;   // '<', '|', '>' or '='
+  char kind = 0;    // 'f', 'i', 'u', 'b', 'U'
+  size_t size = 0;  // digits: bytes, or code points for 'U'
 };
 
 // Parses "<f8" and the like; false for anything else.
@@ -509,9 +509,8 @@ NpzArchive decode_npz(const std::string& bytes, const std::string& name) {
   zip_t* za = zip_open_from_source(src, ZIP_RDONLY | ZIP_CHECKCONS, &err);
   if (!za) {
     zip_source_free(src);
-    throw file_error(name, 0,
-                     "not a readable .npz archive (truncated or corrupt zip): " +
-                         zip_message(&err));
+    throw file_error(
+        name, 0, "not a readable .npz archive (truncated or corrupt zip): " + zip_message(&err));
   }
   zip_error_fini(&err);
   std::unique_ptr<zip_t, void (*)(zip_t*)> guard(za, [](zip_t* z) { zip_discard(z); });
@@ -552,8 +551,7 @@ NpzArchive load_npz(const std::string& path) {
   return decode_npz(read_file_contents(path), path);
 }
 
-const NpyArray& npz_get(const NpzArchive& arrays, const std::string& key,
-                        const std::string& name) {
+const NpyArray& npz_get(const NpzArchive& arrays, const std::string& key, const std::string& name) {
   for (const auto& [k, a] : arrays)
     if (k == key) return a;
   throw file_error(name, 0, "no array '" + key + "'");

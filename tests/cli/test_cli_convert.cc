@@ -97,10 +97,9 @@ TEST(CliConvert, WritesNpzAndBvhByExtension) {
 TEST(CliConvert, AugmentNpzSetReadsInThePythonExample) {
   MOTRON_REQUIRE_CLI();
   const std::string dir = scratch_dir("cli_augment_npz");
-  write_text(dir + "/spec.yaml",
-             "sources: [" + source_path(kWalk) +
-                 "]\nseed: 2\ncopies: 2\nmirror: true\nyaw_deg: [-90, 90]\n"
-                 "occlusion:\n  - type: random_dropout\n    rate: 0.2\n");
+  write_text(dir + "/spec.yaml", "sources: [" + source_path(kWalk) +
+                                     "]\nseed: 2\ncopies: 2\nmirror: true\nyaw_deg: [-90, 90]\n"
+                                     "occlusion:\n  - type: random_dropout\n    rate: 0.2\n");
   CliRun r = run_cli("augment " + dir + "/spec.yaml --out " + dir + "/set --format npz");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("augment: 4 clips (npz), "), std::string::npos) << r.out;
@@ -111,9 +110,9 @@ TEST(CliConvert, AugmentNpzSetReadsInThePythonExample) {
 
   const bool numpy = std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0;
   MOTRON_REQUIRE(numpy, "/usr/bin/python3 with NumPy (Debian python3-numpy)");
-  const std::string cmd = "/usr/bin/python3 " + source_path("examples/python/read_augmented_npz.py") +
-                          " " + dir + "/set --history 25 --future 25 --stride 10 > " + dir +
-                          "/py.txt 2>&1";
+  const std::string cmd = "/usr/bin/python3 " +
+                          source_path("examples/python/read_augmented_npz.py") + " " + dir +
+                          "/set --history 25 --future 25 --stride 10 > " + dir + "/py.txt 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << test::read_file(dir + "/py.txt");
   const std::string out = test::read_file(dir + "/py.txt");
   // 273 frames per clip: (273 - 50) / 10 + 1 = 23 windows each.

@@ -58,8 +58,7 @@ TEST(AugmentFormats, EveryFormatHoldsTheSameClipsAndMasks) {
 
     VisibilityMask npz_mask;
     bool has_mask = false;
-    const Clip npz =
-        sim::load_clip_npz(dir + "/npz/clips/" + it.id + ".npz", &npz_mask, &has_mask);
+    const Clip npz = sim::load_clip_npz(dir + "/npz/clips/" + it.id + ".npz", &npz_mask, &has_mask);
     EXPECT_TRUE(has_mask);
     EXPECT_EQ(npz_mask.visible, mask.visible);
     EXPECT_EQ(npz.skeleton.signature(), clip.skeleton.signature());

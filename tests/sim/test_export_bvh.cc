@@ -21,8 +21,7 @@ const std::string kBow = "assets/mocap/dataset-1_bow_normal_001.bvh.gz";
 
 // Largest component difference of two rotations, sign-insensitive (q and -q are one rotation).
 double rotation_diff(const Quatd& a, const Quatd& b) {
-  return std::min((a - b).cwiseAbs().maxCoeff(),
-                  (a + b).cwiseAbs().maxCoeff());
+  return std::min((a - b).cwiseAbs().maxCoeff(), (a + b).cwiseAbs().maxCoeff());
 }
 
 Clip reimport(const Clip& clip, const std::string& name) {
@@ -95,9 +94,10 @@ TEST(BvhExport, RandomRotationsOnTheH36mSkeleton) {
     for (int j = 0; j < clip.num_joints(); ++j) {
       Quatd q(n(rng), n(rng), n(rng), n(rng));
       if (f % 10 == 3) {  // Rx(+-90 deg) between random Rz and Ry: gimbal lock
-        q = quat_mul(quat_mul(quat_axis_angle<double>(Vec3d::UnitZ(), n(rng)),
-                              quat_axis_angle<double>(Vec3d::UnitX(), j % 2 ? M_PI / 2 : -M_PI / 2)),
-                     quat_axis_angle<double>(Vec3d::UnitY(), n(rng)));
+        q = quat_mul(
+            quat_mul(quat_axis_angle<double>(Vec3d::UnitZ(), n(rng)),
+                     quat_axis_angle<double>(Vec3d::UnitX(), j % 2 ? M_PI / 2 : -M_PI / 2)),
+            quat_axis_angle<double>(Vec3d::UnitY(), n(rng)));
       }
       clip.rotation(f, j) = quat_normalized(q);
     }

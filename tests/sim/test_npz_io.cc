@@ -116,8 +116,9 @@ TEST(Npy, EveryDtypeRoundTrips) {
   EXPECT_EQ(npy_as_f64(out[6].second, "fps"), std::vector<double>{29.97});
   // Same arrays, same bytes (fixed entry times).
   EXPECT_EQ(encode_npz(in, "a"), encode_npz(in, "b"));
-  EXPECT_NE(error_of([&] { npy_as_f64(out[2].second, "x.npz: array 'i4'"); }).find(
-                "x.npz: array 'i4': dtype '<i4' is not a floating-point type"),
+  EXPECT_NE(error_of([&] {
+              npy_as_f64(out[2].second, "x.npz: array 'i4'");
+            }).find("x.npz: array 'i4': dtype '<i4' is not a floating-point type"),
             std::string::npos);
 }
 
@@ -164,8 +165,7 @@ TEST(ClipNpz, RoundTripEqualsTheClipAndItsMask) {
 // (written out here as JSON with 17 significant digits); the reader takes what numpy.savez and
 // numpy.savez_compressed write.
 TEST(ClipNpz, NumpyLoadsEveryArray) {
-  const bool numpy =
-      std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0;
+  const bool numpy = std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0;
   MOTRON_REQUIRE(numpy, "/usr/bin/python3 with NumPy (Debian python3-numpy)");
   const Clip clip = import_clip(test::source_path(kWalk));
   const VisibilityMask mask = random_mask(clip, 5);
@@ -181,7 +181,8 @@ TEST(ClipNpz, NumpyLoadsEveryArray) {
   };
   for (const auto& [name, a] : clip_to_npz(clip, &mask)) {
     json += (json.size() > 1 ? ", \"" : "\"") + name + "\": [\"" + a.descr + "\", [";
-    for (size_t i = 0; i < a.shape.size(); ++i) json += (i ? ", " : "") + std::to_string(a.shape[i]);
+    for (size_t i = 0; i < a.shape.size(); ++i)
+      json += (i ? ", " : "") + std::to_string(a.shape[i]);
     json += "], [";
     if (a.descr[1] == 'U') {
       const auto s = npy_as_strings(a, name);

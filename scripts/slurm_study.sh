@@ -34,6 +34,8 @@ STUDY="${1:?usage: scripts/slurm_study.sh STUDY.yaml OUT_DIR [SHARDS] [JOBS_PER_
 OUT="${2:?usage: scripts/slurm_study.sh STUDY.yaml OUT_DIR [SHARDS] [JOBS_PER_TASK]}"
 SHARDS="${3:-4}"
 JOBS="${4:-2}"
+case "$SHARDS$JOBS" in *[!0-9]*|"") echo "slurm_study: SHARDS ($SHARDS) and JOBS_PER_TASK ($JOBS) must be positive integers" >&2; exit 2 ;; esac
+[ "$SHARDS" -ge 1 ] && [ "$JOBS" -ge 1 ] || { echo "slurm_study: SHARDS and JOBS_PER_TASK must be at least 1" >&2; exit 2; }
 [ -x "$MOTRON_SIM" ] || { echo "slurm_study: $MOTRON_SIM is not an executable (run from the root of a built tree, or set MOTRON_SIM)" >&2; exit 2; }
 command -v sbatch >/dev/null || { echo "slurm_study: sbatch not found (no Slurm here; bash scripts/slurm_local.sh start makes a one-node cluster)" >&2; exit 2; }
 # The jobs inherit the environment (sbatch --export=ALL): give them the program's absolute path.
@@ -50,3 +52,4 @@ ARRAY=$(sbatch --parsable ${SBATCH_OPTS:-} --job-name=motron-study --array=0-$((
 MERGE=$(sbatch --parsable ${SBATCH_OPTS:-} --job-name=motron-merge --dependency=afterany:"$ARRAY" \
   --output="$OUT/logs/merge.out" "$0" --merge "$OUT")
 echo "slurm_study: array job $ARRAY, merge job $MERGE; result: $OUT/merged/report.html"
+echo "slurm_study: to finish a task K that was cut short: sbatch --array=K --cpus-per-task=$JOBS $0 --task $STUDY $OUT $JOBS $SHARDS; then $0 --merge $OUT"

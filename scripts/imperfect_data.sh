@@ -16,6 +16,11 @@ models=("bandai|assets/mocap/dataset-2_walk_normal_001.bvh.gz|models/motron_sim_
   models+=("h36m|../shared/data/h36m/S6/walking_1.txt.gz|models/motron_h36m.ckpt")
 echo "| model | case | group | predicted std 400 ms | predicted std 1000 ms | angle error 400 ms | angle error 1000 ms |"
 echo "|---|---|---|---|---|---|---|"
+# v CSV METRIC MS GROUP: one value of a run's results.csv, 3 decimals, "-" when absent.
+v() {
+  awk -F, -v m="$2" -v h="$3" -v g="$4" \
+    '$2==m && $3==h && $4==g {printf "%.3f", $5; found=1} END {if (!found) printf "-"}' "$1"
+}
 for m in "${models[@]}"; do
   IFS='|' read -r name clip ckpt <<< "$m"
   for occ in none left_leg; do
@@ -23,12 +28,21 @@ for m in "${models[@]}"; do
           --set safety.rule=none --set duration_ms=8000 --set "robot.start=[40, 40]"
           --set "robot.goal=[40, 46]" --set "occlusion=[]")
     [ "$occ" = left_leg ] && sets+=(--set "occlusion=[{type: limbs, windows: [{group: left_leg}]}]")
-    $B run scenarios/examples/crossing_walk.yaml --out "$OUT/${name}_$occ" "${sets[@]}" > /dev/null 2>&1
-    for g in visible occluded; do
-      v() { awk -F, -v m="$1" -v h="$2" -v g="$g" '$2==m && $3==h && $4==g {printf "%.3f", $5}' "$OUT/${name}_$occ/results.csv"; }
-      s4=$(v predicted_rotation_std_rad 400); s10=$(v predicted_rotation_std_rad 1000)
-      e4=$(v joint_angle_error_rad 400); e10=$(v joint_angle_error_rad 1000)
-      [ -n "$s4$e4" ] && echo "| $name | $occ | $g | $s4 | $s10 | $e4 | $e10 |"
+    d="$OUT/${name}_$occ"
+    $B run scenarios/examples/crossing_walk.yaml --out "$d" "${sets[@]}" > "$d.log" 2>&1 ||
+      { echo "imperfect_data.sh: run failed: see $d.log" >&2; tail -5 "$d.log" >&2; exit 1; }
+    # Nothing is occluded in the "none" run, so it has no occluded group; every other row is
+    # printed, a missing metric as "-", and a row with none of its metrics is an error.
+    groups=visible
+    [ "$occ" = left_leg ] && groups="visible occluded"
+    for g in $groups; do
+      vals=("$(v "$d/results.csv" predicted_rotation_std_rad 400 "$g")"
+            "$(v "$d/results.csv" predicted_rotation_std_rad 1000 "$g")"
+            "$(v "$d/results.csv" joint_angle_error_rad 400 "$g")"
+            "$(v "$d/results.csv" joint_angle_error_rad 1000 "$g")")
+      [ "${vals[*]}" = "- - - -" ] &&
+        { echo "imperfect_data.sh: $d/results.csv: no $g predicted std or angle error at 400 / 1000 ms" >&2; exit 1; }
+      echo "| $name | $occ | $g | ${vals[0]} | ${vals[1]} | ${vals[2]} | ${vals[3]} |"
     done
   done
 done

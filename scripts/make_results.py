@@ -3,10 +3,13 @@
 
 Usage (what scripts/results.sh runs):
   make_results.py --h36m-256 DIR --h36m-8 DIR [--sign-old DIR --sign-new DIR]
-                  [--bandai DIR [--bandai-clips LIST]] [--train-log LOG... --curve-csv CSV [--batch-size 32]]
-                  --out docs/RESULTS.md
+                  [--sign-absent EXPORT] [--bandai DIR [--bandai-clips LIST] [--bandai-config YAML]]
+                  [--train-log LOG... --curve-csv CSV [--batch-size 32] | --curve-csv CSV [--curve-note TEXT]]
+                  [--curve-svg SVG] --out docs/RESULTS.md
 --bandai-clips is a file with the simulator model's validation clips, one path a line (what
-scripts/val_clips.py prints from the config's train.val_data).
+scripts/val_clips.py prints from the config's train.val_data, --bandai-config).
+Without --train-log, an existing --curve-csv (written by an earlier run from the logs) is
+described as it is, --curve-note saying why.
 Python 3 standard library only.
 """
 import argparse
@@ -96,7 +99,7 @@ ROOT_LABELS = {"wmean": "Motron W-Mean (pi-weighted mean of the modes' roots)",
                "constant_velocity": "constant velocity (the last observed root velocity)"}
 
 
-def simulator_section(rb, run, clips):
+def simulator_section(rb, run, clips, config="its configuration"):
     md = ["## Simulator model (Bandai dataset 2), validation clips", ""]
     n = run.get("windows", "?")
     where = f"protocol `{run.get('protocol', '?')}`, {n} windows"
@@ -104,7 +107,7 @@ def simulator_section(rb, run, clips):
         names = ", ".join(f"`{os.path.basename(c)}`" for c in clips)
         md += [f"models/motron_sim_bandai.ckpt on the {len(clips)} clip"
                f"{'' if len(clips) == 1 else 's'} of `train.val_data` in "
-               f"configs/sim_bandai.yaml ({names}); {where}. \"average\" pools all windows; "
+               f"{config} ({names}); {where}. \"average\" pools all windows; "
                "every method is scored on the same windows.", ""]
     else:
         md += [f"models/motron_sim_bandai.ckpt on its validation clips; {where}. \"average\" "
@@ -193,6 +196,15 @@ def curve(logs, out_csv, batch_size):
     return pts
 
 
+def read_curve(path):
+    """The points of a curve CSV that curve() wrote (iteration, loss, val, wall_h)."""
+    pts = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            pts.append((int(r["iteration"]), r["loss"], r["val_loss"], float(r["wall_h"])))
+    return pts
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--h36m-256", required=True)
@@ -201,10 +213,15 @@ def main():
     ap.add_argument("--sign-new")
     ap.add_argument("--bandai")
     ap.add_argument("--bandai-clips")
+    ap.add_argument("--bandai-config", default="configs/sim_bandai_holdout.yaml",
+                    help="the config whose train.val_data --bandai-clips lists (for the text)")
+    ap.add_argument("--sign-absent", help="the export the sign-rule comparison needs, when absent")
     ap.add_argument("--train-log", nargs="+", help="the training run's logs, oldest first")
     ap.add_argument("--batch-size", type=int, default=32, help="the run's batch size (for wall time)")
     ap.add_argument("--curve-csv")
     ap.add_argument("--curve-svg", help="the training-curve plot (SVG, drawn by results.sh with gnuplot) to link")
+    ap.add_argument("--curve-note", help="with --curve-csv and no --train-log: why the curve is the "
+                    "existing CSV (e.g. the logs are gone)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--header", default="")
     a = ap.parse_args()
@@ -250,20 +267,32 @@ def main():
         for label, rows in [("first rule", ro), ("revised rule", rn)]:
             md.append(f"| NLL, {label} | " + " | ".join(fmt(get(rows, 'motron', 'average', h, 'nll')) for h in HORIZONS) + " |")
         md.append("")
+    elif a.sign_absent:
+        md += ["## The revised sign rule (spec 12.2), same weights", "",
+               f"Not re-run: the shared iteration-12,000 export it evaluates ({a.sign_absent}) is "
+               "no longer on this machine. The last table is in the history of this file "
+               "(`git log -p docs/RESULTS.md`): the two rules differed by at most 0.003 in NLL "
+               "and 0.001 in MAE-L2.", ""]
     if a.bandai:
         clips = []
         if a.bandai_clips:
             with open(a.bandai_clips) as f:
                 clips = [line.strip() for line in f if line.strip()]
-        md += simulator_section(load(a.bandai), info(a.bandai), clips)
+        md += simulator_section(load(a.bandai), info(a.bandai), clips, a.bandai_config)
+    pts = None
+    note = ""
     if a.train_log and a.curve_csv:
         pts = curve(a.train_log, a.curve_csv, a.batch_size)
+    elif a.curve_csv and os.path.exists(a.curve_csv):
+        pts = read_curve(a.curve_csv)
+        note = (" " + a.curve_note) if a.curve_note else ""
+    if pts is not None:
         md += ["## Training curve", "",
                f"Loss and validation loss per logged iteration, with the wall time rebuilt from the "
                f"logged throughput: [{os.path.basename(a.curve_csv)}]"
                f"({os.path.basename(a.curve_csv)}) ({len(pts)} points, iteration {pts[0][0] if pts else 0} "
                f"to {pts[-1][0] if pts else 0}, {pts[-1][3] if pts else 0:.1f} h of training)" +
-               (f", plotted in [{os.path.basename(a.curve_svg)}]({os.path.basename(a.curve_svg)})." if a.curve_svg else "."), ""]
+               (f", plotted in [{os.path.basename(a.curve_svg)}]({os.path.basename(a.curve_svg)})." if a.curve_svg else ".") + note, ""]
     with open(a.out + ".tmp", "w") as f:
         f.write("\n".join(md) + "\n")
     os.replace(a.out + ".tmp", a.out)

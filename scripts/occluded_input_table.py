@@ -13,6 +13,15 @@ import statistics
 import sys
 
 
+def label(forecaster, occluded_input):
+    """The table's forecaster label: Motron's with its occluded input as the study's own
+    summary spells it ("motron (last seen)", scenarios/src/study.cc), "motron (identity)" for
+    the default."""
+    if forecaster != "motron":
+        return forecaster
+    return f"motron ({occluded_input.replace('-', ' ')})"
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -27,9 +36,7 @@ def main():
         sys.exit(f"{path}: not the results of study_occluded_input.yaml (columns {sorted(need)})")
     cells = collections.defaultdict(list)
     for r in rows:
-        f = r["forecaster.type"]
-        if f == "motron":
-            f += " (" + r["forecaster.occluded_input"] + ")"
+        f = label(r["forecaster.type"], r["forecaster.occluded_input"])
         key = (r["metric"], r["horizon_ms"], r["joint_group"])
         cells[(r["occlusion.0.rate"], f, key)].append(float(r["value"]))
     columns = [
@@ -42,7 +49,7 @@ def main():
         ("NLL", "nll", "all"),
     ]
     rates = sorted({k[0] for k in cells}, key=float)
-    order = ["motron (identity)", "motron (last-seen)", "zero-velocity"]
+    order = ["motron (identity)", "motron (last seen)", "zero-velocity"]
     present = {k[1] for k in cells}
     forecasters = order + sorted(present - set(order))
     runs = collections.Counter((r["occlusion.0.rate"], r["forecaster.type"], r["forecaster.occluded_input"])
@@ -59,8 +66,7 @@ def main():
                     v = cells.get((rate, f, (metric, h, group)))
                     pair.append(f"{statistics.mean(v):.3f}" if v else "-")
                 vals.append(" / ".join(pair))
-            n = sum(c for k, c in runs.items() if k[0] == rate and
-                    (k[1] if k[1] != "motron" else f"motron ({k[2]})") == f)
+            n = sum(c for k, c in runs.items() if k[0] == rate and label(k[1], k[2]) == f)
             print(f"| {rate} | {f} | {n} | " + " | ".join(vals) + " |")
 
 

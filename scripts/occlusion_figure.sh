@@ -52,6 +52,32 @@ print(row("W-Mean error (rad), seen", "seen", "wmean", "angle_error_rad_occluded
 print(row("W-Mean error (rad), occluded, identity input", "identity", "wmean", "angle_error_rad_occluded"))
 print(row("W-Mean error (rad), occluded, last value seen", "last-seen", "wmean", "angle_error_rad_occluded"))
 print(row("zero velocity error (rad), occluded (the value 2 s old)", "identity", "zero_velocity", "angle_error_rad_occluded"))
+# The reading, every number from the tables above.
+def g(m, method, metric, h):
+    return t[m].get((method, metric, h))
+std = lambda m, h: g(m, "motron", "rotation_std_rad_occluded", h)
+err = lambda m, h: g(m, "wmean", "angle_error_rad_occluded", h)
+try:
+    r40, r400, r1000 = (std("identity", h) / std("seen", h) for h in (40, 400, 1000))
+    zv = g("identity", "zero_velocity", "angle_error_rad_occluded", 400)
+    e_id, e_seen, e_ls = err("identity", 400), err("seen", 400), err("last-seen", 400)
+    other, other_seen = (g(m, "motron", "rotation_std_rad_visible", 400) for m in ("identity", "seen"))
+    s_ls, s_seen = std("last-seen", 400), std("seen", 400)
+    cmp = "below" if e_id < zv else "above"
+    print()
+    print(f"Fed the identity (the default), the occluded joints' predicted std is {r40:.1f} times the "
+          f"seen value at 40 ms ({std('identity', 40):.3f} against {std('seen', 40):.3f} rad), "
+          f"{r400:.1f} times at 400 ms and {r1000:.1f} times at 1000 ms, while the other joints' std "
+          f"is {other:.3f} at 400 ms (against {other_seen:.3f} with nothing occluded); their W-Mean "
+          f"error ({e_id:.3f} rad at 400 ms) is {cmp} zero velocity's holding the 2 s old value "
+          f"({zv:.3f}) and {e_id / e_seen:.1f} times the seen joints' ({e_seen:.3f}). Fed the value "
+          f"last seen instead, the predicted std is {s_ls:.3f} at 400 ms ({s_ls / s_seen:.1f} times "
+          f"the seen case) for an error of {e_ls:.3f} rad: the error is {e_ls / s_ls:.1f} times "
+          f"the predicted std, against {e_id / std('identity', 400):.1f} times with the identity "
+          f"input and {e_seen / s_seen:.1f} times for the seen joints.")
+except (TypeError, ZeroDivisionError):
+    print()
+    print("(No reading: a value of the table above is missing.)")
 with open(f"{out}/std.dat", "w") as f:
     for h in sorted({k[2] for k in t["seen"] if k[1] == "rotation_std_rad_occluded"}):
         f.write("%d %g %g %g\n" % (h, t["seen"][("motron", "rotation_std_rad_occluded", h)],

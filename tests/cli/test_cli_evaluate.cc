@@ -496,7 +496,7 @@ TEST(CliEvaluate, OccludedInputTableAveragesRuns) {
   const std::string script = source_path("scripts/occluded_input_table.py");
   const CliRun r = run_shell("python3 " + script + " " + dir);
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("| 0.5 | motron (last-seen) | 2 | 2.000 / - | - / - | - / - | - / 0.250 |"),
+  EXPECT_NE(r.out.find("| 0.5 | motron (last seen) | 2 | 2.000 / - | - / - | - / - | - / 0.250 |"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("| 0.5 | zero-velocity | 1 | 1.500 / - |"), std::string::npos) << r.out;

@@ -96,6 +96,35 @@ void init_clip(py::module_& m) {
           "A copy at another frame rate (slerp of rotations, linear root), as the forecaster "
           "reads clips at its own rate (phase 0)")
       .def(
+          "with_motion",
+          [](const Clip& c, const py::array_t<double, py::array::c_style | py::array::forcecast>& q,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& p,
+             const py::object& fps) {
+            const py::ssize_t J = c.num_joints();
+            if (q.ndim() != 3 || q.shape(1) != J || q.shape(2) != 4)
+              throw Error(c.source + ": rotations must be [frames, " + std::to_string(J) + ", 4]");
+            const py::ssize_t F = q.shape(0);
+            if (p.ndim() != 2 || p.shape(0) != F || p.shape(1) != 3)
+              throw Error(c.source + ": root_translation must be [" + std::to_string(F) + ", 3]");
+            auto out = std::make_shared<Clip>();
+            out->skeleton = c.skeleton;
+            out->fps = fps.is_none() ? c.fps : fps.cast<double>();
+            out->source = c.source;
+            out->resize(int(F));
+            const double* qd = q.data();
+            for (py::ssize_t i = 0; i < F * J; ++i)
+              out->rotations[size_t(i)] =
+                  Quatd(qd[4 * i], qd[4 * i + 1], qd[4 * i + 2], qd[4 * i + 3]);
+            for (py::ssize_t f = 0; f < F; ++f)
+              out->root_translation[size_t(f)] = Vec3d(p.at(f, 0), p.at(f, 1), p.at(f, 2));
+            out->validate();
+            return out;
+          },
+          py::arg("rotations"), py::arg("root_translation"), py::arg("fps") = py::none(),
+          "A new clip on this clip's skeleton with other motion: rotations [frames, joints, 4], "
+          "root_translation [frames, 3], fps (default: this clip's). Validated (unit quaternions, "
+          "finite numbers); save() writes it as .mclip, Forecaster.predict() takes it.")
+      .def(
           "save", [](const Clip& c, const py::object& path) { save_clip(c, fspath(path)); },
           py::arg("path"), "Writes the clip as a binary .mclip file (atomically)")
       .def("__len__", &Clip::num_frames)

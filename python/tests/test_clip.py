@@ -139,3 +139,23 @@ def test_errors_name_the_file(ms, tmp_path):
         ms.load_clip(junk)
     with pytest.raises(ms.Error, match="clip.xyz"):
         ms.load_clip(tmp_path / "clip.xyz")
+
+
+def test_with_motion(ms, tmp_path):
+    c = ms.load_clip(WALK)
+    q = c.rotations[10:70].copy()
+    p = c.root_translation[10:70] + [1.0, 0.0, 0.0]
+    d = c.with_motion(q, p)
+    assert d.num_frames == 60 and d.fps == 30.0 and d.joint_names == c.joint_names
+    np.testing.assert_array_equal(d.rotations, q)
+    np.testing.assert_array_equal(d.root_translation, p)
+    d.save(tmp_path / "moved.mclip")
+    e = ms.load_clip(tmp_path / "moved.mclip")
+    np.testing.assert_array_equal(e.root_translation, p)
+    assert c.with_motion(q, p, fps=60).fps == 60.0
+    with pytest.raises(ms.Error, match="rotations must be"):
+        c.with_motion(q[:, :5], p)
+    bad = q.copy()
+    bad[3, 2] = [2.0, 0, 0, 0]  # not a unit quaternion
+    with pytest.raises(ms.Error):
+        c.with_motion(bad, p)

@@ -49,7 +49,7 @@ class Run:
                 self.info = {k: v for k, v in json.load(f).items() if k != "rows"}
         except (OSError, ValueError):
             self.info = {}
-        if not any(k[2] == "coverage_90" for k in self.rows):
+        if not any(k[2].startswith("coverage_90") for k in self.rows):
             sys.exit(f"{path}: no coverage_90 rows (run evaluate with --samples, N >= 100)")
         try:
             self.samples = int(self.info.get("samples", 0))
@@ -276,13 +276,15 @@ def main():
         if "sim_occ_ls" in runs:
             s = runs["sim_occ_ls"]
             rls = [s.get("coverage_radius_90_mm_occluded", h) for h in HORIZONS]
+            v90 = verdict(s.get("coverage_90_occluded", 400), s.reference(0.9))
+            v99 = verdict(s.get("coverage_99_occluded", 400), s.reference(0.99))
+            both = (f"{v90} at the 90 and 99 % levels" if v90 == v99
+                    else f"{v90} at 90 %, {v99} at 99 %")
             text += (f" With the last value seen as input (`--occluded-input last-seen`) the "
                      f"occluded joints hold {levels_at(s, 80, 'occluded')} at 80 ms, "
                      f"{levels_at(s, 400, 'occluded')} at 400 ms and "
                      f"{levels_at(s, 1000, 'occluded')} at 1000 ms, with a 90 % radius of "
-                     f"{span(rls, 0)} mm (at 400 ms "
-                     f"{verdict(s.get('coverage_90_occluded', 400), s.reference(0.9))} at 90 % and "
-                     f"{verdict(s.get('coverage_99_occluded', 400), s.reference(0.99))} at 99 %).")
+                     f"{span(rls, 0)} mm (at 400 ms: {both})")
         read.append(text)
     if "h36m_occ" in runs:
         r = runs["h36m_occ"]

@@ -294,7 +294,7 @@ def main():
                f"to {pts[-1][0] if pts else 0}, {pts[-1][3] if pts else 0:.1f} h of training)" +
                (f", plotted in [{os.path.basename(a.curve_svg)}]({os.path.basename(a.curve_svg)})." if a.curve_svg else ".") + note, ""]
     with open(a.out + ".tmp", "w") as f:
-        f.write("\n".join(md) + "\n")
+        f.write("\n".join(md).rstrip("\n") + "\n")
     os.replace(a.out + ".tmp", a.out)
 
 

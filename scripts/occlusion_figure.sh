@@ -85,11 +85,11 @@ with open(f"{out}/std.dat", "w") as f:
                                    t["last-seen"][("motron", "rotation_std_rad_occluded", h)]))
 PY
 gnuplot <<GP
-set terminal svg size 640,400 font "sans,12"
+set terminal svg size 640,440 font "sans,12"
 set output "docs/figures/occluded_leg_std.svg"
 set xlabel "forecast horizon (ms)"
 set ylabel "predicted rotation std of the left hip and knee (rad)"
-set key top left
+set key below
 set grid
 plot "$OUT/std.dat" u 1:3 w lp t "left leg occluded, identity input", \
      "$OUT/std.dat" u 1:4 w lp t "left leg occluded, last value seen", \

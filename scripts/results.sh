@@ -110,11 +110,11 @@ set key bottom left
 set ylabel 'loss (1e-3 scaled NLL sum)'
 set yrange [-160:40]
 set xlabel 'iteration'
-plot 'docs/training_curve_h36m.csv' every ::1 using 1:2 with lines lc rgb '#9ab' title 'training loss (per logged batch)', \
-     '' every ::1 using 1:3 with linespoints lw 2 lc rgb '#d40' title 'validation loss (S6)'
+plot 'docs/training_curve_h36m.csv' every ::1 using 1:2 with lines lc rgb '#99aabb' title 'training loss (per logged batch)', \
+     '' every ::1 using 1:3 with linespoints lw 2 lc rgb '#dd4400' title 'validation loss (S6)'
 set xlabel 'wall time of training (h, rebuilt from the logged throughput)'
-plot 'docs/training_curve_h36m.csv' every ::1 using 4:2 with lines lc rgb '#9ab' title 'training loss', \
-     '' every ::1 using 4:3 with linespoints lw 2 lc rgb '#d40' title 'validation loss (S6)'
+plot 'docs/training_curve_h36m.csv' every ::1 using 4:2 with lines lc rgb '#99aabb' title 'training loss', \
+     '' every ::1 using 4:3 with linespoints lw 2 lc rgb '#dd4400' title 'validation loss (S6)'
 unset multiplot
 GP
 fi

@@ -509,6 +509,72 @@ TEST(CliEvaluate, OccludedInputTableAveragesRuns) {
       << bad.out;
 }
 
+// scripts/calibration_table.py on hand-written coverage rows: the table's values and calibrated
+// references k / (N + 1), the occluded group's rows, the reading's numbers, the reliability-plot
+// data, and a refusal of output without samples.
+TEST(CliEvaluate, ResultsScriptsCalibrationTableReadsTheCoverageRows) {
+  MOTRON_REQUIRE(run_shell("python3 -c pass").status == 0, "python3");
+  const std::string dir = scratch_dir("cli_calibration_table");
+  const std::vector<int> hs = {80, 160, 320, 400, 560, 720, 880, 1000};
+  auto write_run = [&](const std::string& d, bool occluded) {
+    std::filesystem::create_directories(d);
+    std::ofstream m(d + "/metrics.csv");
+    m << "method,action,horizon_ms,metric,value,windows\n";
+    for (int h : hs) {
+      for (const std::string& g : occluded ? std::vector<std::string>{"_visible", "_occluded"}
+                                           : std::vector<std::string>{""}) {
+        const double off = g == "_occluded" ? -0.1 : 0.0;
+        m << "motron,average," << h << ",coverage_50" << g << "," << 0.6 + off << ",40\n"
+          << "motron,average," << h << ",coverage_90" << g << "," << 0.85 + off << ",40\n"
+          << "motron,average," << h << ",coverage_99" << g << "," << 0.99 + off << ",40\n"
+          << "motron,average," << h << ",coverage_radius_90_mm" << g << "," << h / 10.0 << ",40\n";
+      }
+      m << "motron,average," << h << ",root_coverage_90,0.5,40\n";
+      m << "wmean,average," << h << ",mae_l2,1,40\n";
+    }
+    std::ofstream(d + "/metrics.json")
+        << "{\"protocol\": \"stride:5\", \"samples\": \"100\", \"windows\": \"40\", "
+           "\"occlusion_rate\": \""
+        << (occluded ? "0.2" : "0") << "\", \"occluded_start\": \"last-visible\", \"rows\": []}";
+  };
+  write_run(dir + "/clean", false);
+  write_run(dir + "/occ", true);
+  const std::string script = "python3 " + source_path("scripts/calibration_table.py");
+  const CliRun r = run_shell(script + " --sim " + dir + "/clean --sim-occluded " + dir +
+                             "/occ --dat " + dir + "/plot");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| simulator, validation stride:5 (40 windows) | none | movable joints | "
+                       "90 % ball (calibrated: 0.891) | 0.850 | 0.850 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| 0.2, identity input | occluded joints | 50 % ball (calibrated: 0.495) | "
+                       "0.500 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| root position | 90 % ball (calibrated: 0.891) | 0.500 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| mean 90 % radius (mm) | 8 | 16 | 32 | 40 |"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("the 90 % ball holds 0.750 for the occluded joints against 0.850 for the "
+                       "visible ones"),
+            std::string::npos)
+      << r.out;
+  // sqrt(0.891 (1 - 0.891) / 40) = 0.049.
+  EXPECT_NE(r.out.find("with 40 windows, about 0.079, 0.049, 0.022"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(dir + "/plot/reliability_sim_occ_occluded.dat"),
+            "# level reference 80ms 400ms 1000ms\n0.5 0.495050 0.500000 0.500000 0.500000\n"
+            "0.9 0.891089 0.750000 0.750000 0.750000\n0.99 0.980198 0.890000 0.890000 0.890000\n");
+  // Output of evaluate without --samples has no coverage rows.
+  std::filesystem::create_directories(dir + "/none");
+  std::ofstream(dir + "/none/metrics.csv") << "method,action,horizon_ms,metric,value,windows\n"
+                                              "wmean,average,80,mae_l2,1,4\n";
+  const CliRun bad = run_shell(script + " --h36m " + dir + "/none");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("no coverage_90 rows"), std::string::npos) << bad.out;
+  EXPECT_EQ(bad.out.find("Traceback"), std::string::npos) << bad.out;
+}
+
 // make_results.py's training curve over a run's logs: a resume from an older checkpoint replaces
 // the later points, and wall time adds iterations x batch / samples-per-second per line.
 TEST(CliEvaluate, TrainingCurveJoinsResumedLogsWithWallTime) {

@@ -24,6 +24,7 @@ add_executable(motron-sim
   verb_run.cc
   verb_study.cc
   verb_augment.cc
+  verb_calibrate.cc
 )
 target_link_libraries(motron-sim PRIVATE motron_sim motron_forecasting CLI11::CLI11)
 # Off-screen rendering for `motron-sim render` (OSMesa only; see render/CMakeLists.txt).

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   motron::cli::add_run_verb(app);
   motron::cli::add_study_verbs(app);
   motron::cli::add_augment_verb(app);
+  motron::cli::add_calibrate_verb(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

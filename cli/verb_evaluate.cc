@@ -52,7 +52,8 @@ struct EvaluateArgs {
   std::vector<std::string> occlude_joints;  // a fixed set over the whole history
   int occluded_frames = -1;
   std::string occluded_input = "identity";
-  bool stored_masks = false;  // the data's stored masks (an augmented set)
+  bool stored_masks = false;    // the data's stored masks (an augmented set)
+  bool no_calibration = false;  // sample without the checkpoint's noise factors
 };
 
 // The reported horizons of spec 8 (80 ... 1000 ms), as steps at the model's rate.
@@ -196,6 +197,7 @@ void run_evaluate(const EvaluateArgs& a) {
     if (a.sign_rule == "first-frame") motron->set_sign_rule(SignRule::kFirstFrame);
     if (a.occluded_input == "last-seen")
       motron->set_occluded_input(OccludedInput::kHoldLastVisible);
+    if (a.no_calibration) motron->set_noise_scales({}, {});
     forecasters.insert(forecasters.begin(), motron.get());
   } else if (a.samples > 0) {
     std::fprintf(stderr, "evaluate: --samples needs a Motron checkpoint; ignored\n");
@@ -271,6 +273,10 @@ void run_evaluate(const EvaluateArgs& a) {
                                                 : "none"},
       {"occluded_input", occluded_input_used ? a.occluded_input : "n/a"},
       {"occluded_start", ckpt && !a.baselines_only ? ckpt->model.occluded_start : "n/a"},
+      {"calibrated", !ckpt || a.baselines_only                  ? "n/a"
+                     : a.no_calibration                         ? "no (--no-calibration)"
+                     : ckpt->model.rotation_noise_scale.empty() ? "no"
+                                                                : "yes"},
       {"windows", std::to_string(total)},
       {"average", data.average_over_actions ? "mean of per-action means" : "mean over windows"}};
   write_file_atomically(a.out + "/metrics.csv", metric_rows_to_csv(rows));
@@ -334,6 +340,9 @@ void add_evaluate_verb(CLI::App& app) {
                 "Occlude each window's history with the data's stored visibility masks (an "
                 "augmented set of motron-sim augment, e.g. line-of-sight sensors); scored like "
                 "--occlusion, the *_occluded rows being the joints hidden at the present frame");
+  cmd->add_flag("--no-calibration", a->no_calibration,
+                "Sample without the checkpoint's calibration factors (motron-sim calibrate), to "
+                "score the model before calibration");
   cmd->add_flag("--baselines-only", a->baselines_only,
                 "Score only the zero- and constant-velocity baselines (no checkpoint needed)");
   cmd->add_option("--fps", a->fps, "Model frame rate without a checkpoint (Hz)")

@@ -22,5 +22,6 @@ void add_export_model_verb(CLI::App& app);  // verb_export_model.cc
 void add_run_verb(CLI::App& app);  // verb_run.cc: run and scenario-check
 void add_study_verbs(CLI::App& app);  // verb_study.cc: study, merge, report
 void add_augment_verb(CLI::App& app);  // verb_augment.cc
+void add_calibrate_verb(CLI::App& app);  // verb_calibrate.cc
 
 }  // namespace motron::cli

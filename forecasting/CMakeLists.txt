@@ -41,6 +41,7 @@ target_sources(motron_forecasting PRIVATE
   src/eval/forecaster.cc
   src/eval/baselines.cc
   src/eval/evaluator.cc
+  src/eval/calibration.cc
   src/eval/history_occlusion.cc
   src/eval/motron_forecaster.cc
   src/eval/streaming_forecaster.cc

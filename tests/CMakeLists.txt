@@ -77,7 +77,7 @@ motron_add_test(test_metrics
 motron_add_test(test_eval
   SOURCES forecasting/eval/test_windows.cc forecasting/eval/test_evaluator.cc
     forecasting/eval/test_motron_forecaster.cc forecasting/eval/test_history_occlusion.cc
-    forecasting/eval/test_evaluator_coverage.cc
+    forecasting/eval/test_evaluator_coverage.cc forecasting/eval/test_calibration.cc
   LIBS motron_forecasting)
 
 # The control-loop forecaster; its own binary because it replaces operator new to count

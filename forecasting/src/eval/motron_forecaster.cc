@@ -35,6 +35,8 @@ int MotronMixture::ml_mode() const {
 // The raw float outputs of one forecast (what mixture_loss reads) plus the double mixture.
 class MotronDistribution : public ForecastDistribution {
  public:
+  // The forecaster's calibration, read when sampling (MotronPoseForecaster::set_noise_scales).
+  std::shared_ptr<const NoiseScales> scales;
   int T = 0, N = 0, Z = 0;
   bool position = false;
   float velocity_factor = 1;
@@ -61,6 +63,10 @@ class MotronDistribution : public ForecastDistribution {
       v.wp = wp.data();
     }
     v.velocity_factor = velocity_factor;
+    if (scales && scales->rotation.size() >= size_t(T))
+      v.rotation_noise_scale = scales->rotation.data();
+    if (position && scales && scales->position.size() >= size_t(T))
+      v.position_noise_scale = scales->position.data();
     return v;
   }
 
@@ -172,6 +178,8 @@ struct MotronPoseForecaster::Impl {
   std::vector<uint8_t> start_held, node_visible;
   // The distribution of the last predict_into(), reused when no one else holds it.
   std::shared_ptr<MotronDistribution> reusable;
+  // Calibration: shared with every distribution, changed in place by set_noise_scales.
+  std::shared_ptr<NoiseScales> scales = std::make_shared<NoiseScales>();
   // identity_input: occluded joints came in as the identity (OccludedInput::kIdentity), so a
   // last-visible model starts them at their last visible value (history.visible).
   void run(const PoseSequence& history, int steps, int joints, MotronDistribution* d,
@@ -188,6 +196,8 @@ MotronPoseForecaster::MotronPoseForecaster(const Model<float>& model, const Skel
                 " joint nodes but the skeleton '" + skeleton.name + "' has " +
                 std::to_string(impl_->node_joint.size()) + " dynamic joints");
   if (history < 2) throw Error("motron: the history must be at least 2 frames");
+  impl_->scales->rotation = model.shape.rotation_noise_scale;
+  impl_->scales->position = model.shape.position_noise_scale;
   impl_->net = std::make_unique<NetworkInference<float>>(impl_->model, history, horizon);
   impl_->ws = std::make_unique<Workspace<float>>(impl_->net->make_workspace());
 }
@@ -247,6 +257,7 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
   d->velocity_factor = float(model.shape.velocity_factor);
   d->joints = joints;
   d->last_root = history.root_translation[H - 1];
+  d->scales = scales;
   const size_t tnz = size_t(T) * N * Z;
   d->logits.assign(r.logits, r.logits + Z);
   d->q0.assign(r.q0, r.q0 + size_t(N) * 4);
@@ -278,6 +289,7 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
     mx.mu[i] = Quatd(r.mu[4 * i], r.mu[4 * i + 1], r.mu[4 * i + 2], r.mu[4 * i + 3]);
     mx.sigma_dq[i] = cov_from_head(r.w + 6 * i, 1.0);
   }
+
   // Sigma_t (spec 4.2) and the position components (spec 13.3) from the distribution module.
   const MixtureView<float> v = d->view();
   sig.resize(tnz * 9);
@@ -303,6 +315,7 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
     for (size_t i = 0; i < tz; ++i) {
       mx.m[i] = Vec3d(r.m[3 * i], r.m[3 * i + 1], r.m[3 * i + 2]);
       mx.sigma_dp[i] = cov_from_head(r.wp + 6 * i, 1.0 / f);
+
       mx.mu_p[i] = Vec3d(mup[3 * i], mup[3 * i + 1], mup[3 * i + 2]);
       mx.sigma_p[i] = mat(&sp[9 * i]);
     }
@@ -311,6 +324,23 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
 
 bool MotronPoseForecaster::predicts_root_position() const {
   return impl_->model.shape.position;
+}
+
+void MotronPoseForecaster::set_noise_scales(const std::vector<double>& rotation,
+                                            const std::vector<double>& position) {
+  for (const std::vector<double>* a : {&rotation, &position}) {
+    if (!a->empty() && int(a->size()) < horizon_)
+      throw Error("motron: a calibration needs one factor per step (" + std::to_string(horizon_) +
+                  "), got " + std::to_string(a->size()));
+    for (double c : *a)
+      if (!(c > 0 && c < 1e3)) throw Error("motron: calibration factors must be positive");
+  }
+  impl_->scales->rotation.assign(rotation.begin(), rotation.end());
+  impl_->scales->position.assign(position.begin(), position.end());
+}
+
+const NoiseScales& MotronPoseForecaster::noise_scales() const {
+  return *impl_->scales;
 }
 
 void MotronPoseForecaster::set_sign_rule(SignRule rule) {

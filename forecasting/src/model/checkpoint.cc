@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "motron/atomic_file.h"
 #include "motron/error.h"
@@ -148,7 +149,8 @@ std::string hex64(uint64_t v) {
 }  // namespace
 
 uint32_t checkpoint_version_for(const ModelConfig& model) {
-  return model.occluded_start != "identity" || !model.occluded_start_mean.empty()
+  return model.occluded_start != "identity" || !model.occluded_start_mean.empty() ||
+                 !model.rotation_noise_scale.empty() || !model.position_noise_scale.empty()
              ? kCheckpointVersion
              : kCheckpointVersionIdentityStart;
 }
@@ -183,12 +185,18 @@ void save_checkpoint(const std::string& path, const Checkpoint& ckpt) {
   write_fields(w, model_config_fields(model));
   // Version 3: the model arrays (named f64 lists that are no YAML field).
   if (version >= 3) {
-    const bool has_mean = !model.occluded_start_mean.empty();
-    w.u32(has_mean ? 1u : 0u);
-    if (has_mean) {
-      w.str("occluded_start_mean");
-      w.u64(model.occluded_start_mean.size());
-      for (double v : model.occluded_start_mean) w.f64(v);
+    const std::vector<std::pair<const char*, const std::vector<double>*>> arrays = {
+        {"occluded_start_mean", &model.occluded_start_mean},
+        {"rotation_noise_scale", &model.rotation_noise_scale},
+        {"position_noise_scale", &model.position_noise_scale}};
+    uint32_t present = 0;
+    for (const auto& a : arrays) present += a.second->empty() ? 0u : 1u;
+    w.u32(present);
+    for (const auto& a : arrays) {
+      if (a.second->empty()) continue;
+      w.str(a.first);
+      w.u64(a.second->size());
+      for (double v : *a.second) w.f64(v);
     }
   }
   write_fields(w, train_config_fields(train));
@@ -295,14 +303,27 @@ Checkpoint load_checkpoint(const std::string& path) {
       if (n > r.remaining() / 8)
         r.corrupt("model array '" + name + "' claims " + std::to_string(n) + " values, only " +
                   std::to_string(r.remaining()) + " bytes left");
-      if (name != "occluded_start_mean")
-        throw file_error(path, 0,
-                         "checkpoint has unknown model array '" + name +
-                             "' (written by a newer motron-sim?)");
-      std::vector<double>& v = c.model.occluded_start_mean;
+      std::vector<double>* target = name == "occluded_start_mean"    ? &c.model.occluded_start_mean
+                                    : name == "rotation_noise_scale" ? &c.model.rotation_noise_scale
+                                    : name == "position_noise_scale" ? &c.model.position_noise_scale
+                                                                     : nullptr;
+      if (!target)
+        throw file_error(
+            path, 0,
+            "checkpoint has unknown model array '" + name + "' (written by a newer motron-sim?)");
+      std::vector<double>& v = *target;
       v.resize(n);
       for (uint64_t k = 0; k < n; ++k) v[k] = r.f64("model array value");
     }
+    for (const std::vector<double>* a :
+         {&c.model.rotation_noise_scale, &c.model.position_noise_scale})
+      if (!a->empty() &&
+          (a->size() != size_t(c.model.horizon) ||
+           !std::all_of(a->begin(), a->end(), [](double x) { return x > 0 && x < 1e3; })))
+        throw file_error(path, 0,
+                         "checkpoint's calibration array does not hold one positive factor per "
+                         "prediction step (" +
+                             std::to_string(c.model.horizon) + ")");
   }
   read_fields(r, train_config_fields(c.train), "train", path);
   c.skeleton = read_skeleton_record(r);

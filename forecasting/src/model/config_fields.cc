@@ -1,6 +1,7 @@
 #include "motron/model/config_fields.h"
 
 #include <sstream>
+#include <utility>
 
 namespace motron {
 
@@ -121,6 +122,15 @@ std::vector<ConfigProblem> check_config(const ModelConfig& m, const TrainConfig&
     model("occluded_start", "must be identity or last-visible, not '" + m.occluded_start + "'");
   if (!m.occluded_start_mean.empty() && m.occluded_start_mean.size() % 4 != 0)
     model("occluded_start_mean", "must hold 4 numbers per node");
+  for (const auto& a : {std::make_pair("rotation_noise_scale", &m.rotation_noise_scale),
+                        std::make_pair("position_noise_scale", &m.position_noise_scale)}) {
+    if (a.second->empty()) continue;
+    if (a.second->size() != size_t(m.horizon))
+      model(a.first, "must hold one factor per prediction step (" + std::to_string(m.horizon) +
+                         "), not " + std::to_string(a.second->size()));
+    for (double c : *a.second)
+      if (!(c > 0 && c < 1e3)) model(a.first, "factors must be positive and finite");
+  }
 
   if (t.batch_size < 1) train("batch_size", "must be >= 1");
   if (t.iterations < 0) train("iterations", "must be >= 0");

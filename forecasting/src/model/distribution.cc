@@ -98,7 +98,8 @@ void rotation_covariances(const MixtureView<S>& v, S* Sigma) {
           cov_head_forward(v.w + 6 * i, S(1), h);
           const Mat3<S> R = quat_to_matrix(Quat<S>(Eigen::Map<const Quat<S>>(v.dq + 4 * i)));
           Sg = lower_outer(h.L) + sandwich(R, Sg);
-          Eigen::Map<Eigen::Matrix<S, 3, 3, Eigen::RowMajor>>(Sigma + 9 * i) = Sg;
+          const S c = v.rotation_noise_scale ? v.rotation_noise_scale[t] : S(1);
+          Eigen::Map<Eigen::Matrix<S, 3, 3, Eigen::RowMajor>>(Sigma + 9 * i) = c * c * Sg;
         }
       }
 }
@@ -119,7 +120,9 @@ void position_components(const MixtureView<S>& v, S* mu_p, S* Sigma_p) {
         Sg += lower_outer(h.L);
         mp += Eigen::Map<const Vec3<S>>(v.m + 3 * i);
         if (mu_p) Eigen::Map<Vec3<S>>(mu_p + 3 * i) = mp;
-        if (Sigma_p) Eigen::Map<Eigen::Matrix<S, 3, 3, Eigen::RowMajor>>(Sigma_p + 9 * i) = Sg;
+        const S c = v.position_noise_scale ? v.position_noise_scale[t] : S(1);
+        if (Sigma_p)
+          Eigen::Map<Eigen::Matrix<S, 3, 3, Eigen::RowMajor>>(Sigma_p + 9 * i) = c * c * Sg;
       }
     }
 }
@@ -131,6 +134,8 @@ void sample_mixture(const MixtureView<S>& v, int num_samples, std::uint64_t seed
   const bool pos = v.has_position() && p != nullptr;
   if (pos) require_position(v, "sample_mixture");
   if (num_samples < 0) throw Error("sample_mixture: num_samples must be >= 0");
+  if (v.rotation_noise_scale && !v.mu)
+    throw Error("sample_mixture: calibration factors need the component means mu");
   const int B = v.B, T = v.T, N = v.N, Z = v.Z;
   // The weights of a single forecast fit on the stack: a control loop samples every step.
   constexpr size_t kStack = 64;
@@ -171,18 +176,31 @@ void sample_mixture(const MixtureView<S>& v, int num_samples, std::uint64_t seed
           const Vec3<S> eta = h.L * rng.normal3<S>();
           const Quat<S> dq = Eigen::Map<const Quat<S>>(v.dq + 4 * i);
           qt = quat_mul(quat_exp<S>(eta), quat_mul(dq, qt));
-          Eigen::Map<Quat<S>>(q + 4 * (((size_t(s) * B + b) * T + t) * N + n)) = qt;
+          Eigen::Map<Quat<S>> out(q + 4 * (((size_t(s) * B + b) * T + t) * N + n));
+          if (!v.rotation_noise_scale || v.rotation_noise_scale[t] == S(1)) {
+            out = qt;
+            continue;
+          }
+          // Calibration: the sample's deviation from its mode's mean at this step, scaled.
+          const Quat<S> mu = Eigen::Map<const Quat<S>>(v.mu + 4 * i);
+          const Vec3<S> e = quat_log<S>(quat_mul(qt, quat_conj(mu)));
+          out = quat_mul(quat_exp<S>(v.rotation_noise_scale[t] * e), mu);
         }
       }
       if (!pos) continue;
       Vec3<S> pt =
           Vec3<S>(Eigen::Map<const Vec3<S>>(v.p0 + 3 * size_t(b))) + prng.normal3<S>() * sd0;
+      Vec3<S> mp = Eigen::Map<const Vec3<S>>(v.p0 + 3 * size_t(b));  // the mode's mean
       for (int t = 0; t < T; ++t) {
         const size_t i = (size_t(b) * T + t) * Z + k;
         CovHead<S> h;
         cov_head_forward(v.wp + 6 * i, pscale, h);
-        pt += Vec3<S>(Eigen::Map<const Vec3<S>>(v.m + 3 * i)) + h.L * prng.normal3<S>();
-        Eigen::Map<Vec3<S>>(p + 3 * ((size_t(s) * B + b) * T + t)) = pt;
+        const Vec3<S> m = Eigen::Map<const Vec3<S>>(v.m + 3 * i);
+        pt += m + h.L * prng.normal3<S>();
+        mp += m;
+        const S c = v.position_noise_scale ? v.position_noise_scale[t] : S(1);
+        Eigen::Map<Vec3<S>>(p + 3 * ((size_t(s) * B + b) * T + t)) =
+            c == S(1) ? pt : Vec3<S>(mp + c * (pt - mp));
       }
     }
 }

@@ -47,6 +47,8 @@ NetShape net_shape(const ModelConfig& c, const Skeleton& skeleton) {
   s.velocity_factor = c.effective_velocity_factor();
   s.last_visible_start = c.last_visible_start();
   s.start_mean.assign(c.occluded_start_mean.begin(), c.occluded_start_mean.end());
+  s.rotation_noise_scale.assign(c.rotation_noise_scale.begin(), c.rotation_noise_scale.end());
+  s.position_noise_scale.assign(c.position_noise_scale.begin(), c.position_noise_scale.end());
   if (s.joints < 1) throw Error("skeleton '" + skeleton.name + "' has no dynamic joint");
   if (!s.start_mean.empty() && s.start_mean.size() != size_t(s.joints) * 4)
     throw Error("model.occluded_start_mean has " + std::to_string(s.start_mean.size()) +

@@ -163,6 +163,44 @@ TEST(Checkpoint, OccludedStartRoundTrip) {
   EXPECT_EQ(read_bytes(dir + "/lv.bin"), read_bytes(dir + "/lv2.bin"));
 }
 
+// The calibration factors (model arrays rotation_noise_scale / position_noise_scale) survive a
+// round trip, make the file version 3, and a wrong length or a factor <= 0 is refused by name.
+TEST(Checkpoint, CalibrationFactorsRoundTrip) {
+  const std::string dir = test::scratch_dir("checkpoint_calibration");
+  Checkpoint c = sample_checkpoint();
+  c.has_training_state = false;
+  const int T = c.model.horizon;
+  for (int t = 0; t < T; ++t) {
+    c.model.rotation_noise_scale.push_back(1.0 + 0.1 * t);
+    c.model.position_noise_scale.push_back(0.9 - 0.01 * t);
+  }
+  save_checkpoint(dir + "/cal.bin", c);
+  const Checkpoint d = load_checkpoint(dir + "/cal.bin");
+  EXPECT_EQ(d.format_version, kCheckpointVersion);
+  EXPECT_EQ(d.model.occluded_start, "identity");
+  EXPECT_EQ(d.model.rotation_noise_scale, c.model.rotation_noise_scale);
+  EXPECT_EQ(d.model.position_noise_scale, c.model.position_noise_scale);
+  save_checkpoint(dir + "/cal2.bin", d);
+  EXPECT_EQ(read_bytes(dir + "/cal.bin"), read_bytes(dir + "/cal2.bin"));
+  // Only the rotation factors (a model without the position branch).
+  Checkpoint r = c;
+  r.model.position_noise_scale.clear();
+  save_checkpoint(dir + "/rot.bin", r);
+  EXPECT_TRUE(load_checkpoint(dir + "/rot.bin").model.position_noise_scale.empty());
+  // One factor too few, and a zero factor.
+  Checkpoint shorter = c;
+  shorter.model.rotation_noise_scale.pop_back();
+  save_checkpoint(dir + "/short.bin", shorter);
+  std::string e = load_error(dir + "/short.bin");
+  EXPECT_NE(e.find("calibration"), std::string::npos) << e;
+  EXPECT_NE(e.find(dir + "/short.bin"), std::string::npos) << e;
+  Checkpoint zero = c;
+  zero.model.position_noise_scale[0] = 0;
+  save_checkpoint(dir + "/zero.bin", zero);
+  e = load_error(dir + "/zero.bin");
+  EXPECT_NE(e.find("calibration"), std::string::npos) << e;
+}
+
 TEST(Checkpoint, InferenceOnlyCheckpointHasNoTrainingState) {
   const std::string p = test::scratch_dir("checkpoint_infer") + "/c.bin";
   Checkpoint c = sample_checkpoint();

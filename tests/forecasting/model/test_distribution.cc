@@ -178,6 +178,68 @@ TEST(Distribution, SampledTrajectoriesMatchIntegratedCovariances) {
   }
 }
 
+// Calibration factors (MixtureView::rotation_noise_scale / position_noise_scale): each step's
+// integrated covariance is c_t^2 times the uncalibrated one (the recursion itself unscaled), the
+// samples follow them, and factors of 1 change no bit of a sample.
+TEST(Distribution, CalibrationFactorsScaleTheIncrementNoise) {
+  const int T = 5, N = 2, Z = 2;
+  Outputs o(1, T, N, Z, 0.03, 104);
+  o.logits = {8.0, -8.0};
+  const std::vector<double> cr = {2.0, 0.5, 1.5, 1.0, 3.0}, cp = {0.5, 2.5, 1.0, 2.0, 0.7};
+  MixtureView<double> v = o.view();
+  v.rotation_noise_scale = cr.data();
+  v.position_noise_scale = cp.data();
+  std::vector<double> Sig(size_t(T) * N * Z * 9), mup(size_t(T) * Z * 3), Sigp(size_t(T) * Z * 9);
+  rotation_covariances(v, Sig.data());
+  position_components(v, mup.data(), Sigp.data());
+  Mat3d S = 1e-4 * Mat3d::Identity(), Sp = 1e-4 * Mat3d::Identity();
+  for (int t = 0; t < T; ++t) {
+    const size_t i = (size_t(t) * N + 1) * Z + 0;
+    CovHead<double> h;
+    cov_head_forward(&o.w[6 * i], 1.0, h);
+    const Mat3d R = quat_to_matrix(Quatd(Eigen::Map<const Quatd>(&o.dq[4 * i])));
+    S = h.L * h.L.transpose() + R * S * R.transpose();
+    EXPECT_LT((cr[t] * cr[t] * S - RowMat3(Eigen::Map<const RowMat3>(&Sig[9 * i]))).norm(), 1e-14)
+        << t;
+    CovHead<double> hp;
+    cov_head_forward(&o.wp[6 * (size_t(t) * Z)], 1.0 / o.f, hp);
+    Sp += hp.L * hp.L.transpose();
+    EXPECT_LT((cp[t] * cp[t] * Sp - RowMat3(Eigen::Map<const RowMat3>(&Sigp[9 * (size_t(t) * Z)])))
+                  .norm(),
+              1e-14)
+        << t;
+  }
+  const int count = 40000;
+  std::vector<double> qs(size_t(count) * T * N * 4), ps(size_t(count) * T * 3);
+  std::vector<int> ks(count);
+  sample_mixture(v, count, 9, qs.data(), ps.data(), ks.data());
+  for (int t = 0; t < T; ++t) {
+    const size_t i = (size_t(t) * N + 1) * Z + 0;
+    const Quatd mean = Eigen::Map<const Quatd>(&o.mu[4 * i]);
+    std::vector<Vec3d> es, xs;
+    for (int s = 0; s < count; ++s) {
+      if (ks[s] != 0) continue;
+      const Quatd q = Eigen::Map<const Quatd>(&qs[4 * ((size_t(s) * T + t) * N + 1)]);
+      es.push_back(quat_log(quat_mul(q, quat_conj(mean))));
+      xs.push_back(Eigen::Map<const Vec3d>(&ps[3 * (size_t(s) * T + t)]));
+    }
+    const Mat3d expect = Eigen::Map<const RowMat3>(&Sig[9 * i]);
+    EXPECT_LT((empirical_cov(es) - expect).norm() / expect.norm(), 0.04) << t;
+    const Mat3d expect_p = Eigen::Map<const RowMat3>(&Sigp[9 * (size_t(t) * Z)]);
+    EXPECT_LT((empirical_cov(xs) - expect_p).norm() / expect_p.norm(), 0.04) << t;
+  }
+  // Factors of 1: the same samples as without any, to the bit.
+  const std::vector<double> ones(T, 1.0);
+  MixtureView<double> v1 = o.view();
+  v1.rotation_noise_scale = ones.data();
+  v1.position_noise_scale = ones.data();
+  std::vector<double> a(size_t(50) * T * N * 4), b(a.size()), pa(size_t(50) * T * 3), pb(pa.size());
+  sample_mixture(o.view(), 50, 3, a.data(), pa.data(), static_cast<int*>(nullptr));
+  sample_mixture(v1, 50, 3, b.data(), pb.data(), static_cast<int*>(nullptr));
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(pa, pb);
+}
+
 TEST(Distribution, PositionComponentsAreCumulativeSums) {
   Outputs o(2, 4, 1, 3, 0.05, 103);
   const MixtureView<double> v = o.view();

@@ -50,6 +50,13 @@ enum class SignRule { kPresentFrame, kFirstFrame };
 
 class MotronDistribution;  // the ForecastDistribution of one Motron forecast (motron_forecaster.cc)
 
+// Calibration of the samples (ModelConfig::rotation_noise_scale / position_noise_scale,
+// docs/calibration.md): per step, a factor on each sample's deviation from its mode's mean.
+// Empty = 1.
+struct NoiseScales {
+  std::vector<float> rotation, position;
+};
+
 class MotronPoseForecaster : public PoseForecaster {
  public:
   // The model is copied; `horizon` is the largest number of steps predict() will be asked for.
@@ -60,6 +67,7 @@ class MotronPoseForecaster : public PoseForecaster {
   std::string name() const override { return "motron"; }
   std::string point_method() const override { return "wmean"; }
   int history_frames() const override { return history_; }
+  int horizon() const { return horizon_; }  // the most steps predict() takes
   // True for models with the position branch (spec 13); without it the root is held.
   bool predicts_root_position() const override;
   // Occluded joints enter as the identity by default, as node dropout trains the network; where
@@ -78,6 +86,12 @@ class MotronPoseForecaster : public PoseForecaster {
   void predict_into(const PoseSequence& history, int steps, Forecast* out) const override;
 
   void set_sign_rule(SignRule rule);
+  // The calibration (from the checkpoint's model arrays; empty = none). Read when a distribution
+  // is sampled, so it also changes the samples of forecasts made before the call (what the fit
+  // of calibration.h relies on); the covariances of such forecasts keep the old value. Throws
+  // motron::Error for fewer factors than the horizon or a factor that is not positive.
+  void set_noise_scales(const std::vector<double>& rotation, const std::vector<double>& position);
+  const NoiseScales& noise_scales() const;
 
   // The mixture of one forecast (for `forecast`).
   MotronMixture mixture(const PoseSequence& history, int steps) const;

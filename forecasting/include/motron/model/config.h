@@ -36,6 +36,12 @@ struct ModelConfig {
   // trainer at start-up for occluded_start = last-visible; not a YAML field: it is the
   // checkpoint's "model arrays" record (docs/checkpoint_format.md, version 3). Empty: identity.
   std::vector<double> occluded_start_mean;
+  // Calibration of the samples (`motron-sim calibrate`, docs/calibration.md): per prediction
+  // step t = 1..horizon, a factor on each sample's deviation from its mode's mean (rotations;
+  // the root position), fitted on validation windows after training. Empty = 1. Model
+  // arrays of checkpoint version 3, no YAML field; training never reads them.
+  std::vector<double> rotation_noise_scale;
+  std::vector<double> position_noise_scale;
   bool last_visible_start() const { return occluded_start == "last-visible"; }
 };
 

@@ -16,7 +16,8 @@ template <typename S>
 void mixture_weights(const S* logits, int B, int Z, S* pi);
 
 // Sigma_t of every component (spec 4.2): Sigma_0 = 1e-4 I,
-// Sigma_t = Sigma^dq_t + R(dq_t) Sigma_{t-1} R(dq_t)^T. Output [B][T][N][Z][9], each a
+// Sigma_t = Sigma^dq_t + R(dq_t) Sigma_{t-1} R(dq_t)^T, output times c_t^2 (the view's
+// rotation_noise_scale, 1 without calibration). Output [B][T][N][Z][9], each a
 // row-major 3x3 left-tangent covariance in the parent frame. Uses dq and w of the view.
 template <typename S>
 void rotation_covariances(const MixtureView<S>& v, S* Sigma);
@@ -31,7 +32,9 @@ void position_components(const MixtureView<S>& v, S* mu_p, S* Sigma_p);
 // k ~ Cat(pi_b) is drawn and shared by all nodes, all steps and the root position. Then
 //   q_0 = Exp(eps_0) (x) q_{H-1}, eps_0 ~ N(0, 1e-4 I);
 //   q_t = Exp(eta_t) (x) dq^(k)_t (x) q_{t-1}, eta_t ~ N(0, Sigma^dq,(k)_t), independent;
-//   p_0 = p_{H-1} + N(0, 1e-4 I);  p_t = p_{t-1} + N(m^(k)_t, Sigma^dp,(k)_t).
+//   p_0 = p_{H-1} + N(0, 1e-4 I);  p_t = p_{t-1} + N(m^(k)_t, Sigma^dp,(k)_t);
+// with calibration factors (the view's c_t, c^p_t) each output's deviation from its mode's mean
+// is scaled: Exp(c_t Log(q_t mu^(k)_t*)) mu^(k)_t and mu^p,(k)_t + c^p_t (p_t - mu^p,(k)_t).
 // Open loop: the decoder is not re-run. Outputs q [num_samples][B][T][N][4], p
 // [num_samples][B][T][3] (null to skip; ignored without position), k [num_samples][B] (null to
 // skip). Deterministic for a given seed (own Box-Muller on std::mt19937_64, so the stream does not

@@ -44,6 +44,14 @@ struct MixtureView {
   const S* wp = nullptr;     // [B][T][Z][6], raw: sigma^p = exp(wp[0:3]) / f, rho as for dq
   S velocity_factor = S(1);  // f (decision 13.9.2/13.9.8)
 
+  // Calibration (`motron-sim calibrate`, docs/calibration.md): per-step factors c_t on each
+  // sample's deviation from its mode's mean at step t, q_t -> Exp(c_t Log(q_t mu_t^*)) mu_t and
+  // p_t -> mu^p_t + c^p_t (p_t - mu^p_t); the integrated covariances Sigma_t and Sigma^p_t scale
+  // by c_t^2. The steps are independent (the recursion runs unscaled). [T] each, null = 1. The
+  // loss ignores them: they are fitted after training.
+  const S* rotation_noise_scale = nullptr;
+  const S* position_noise_scale = nullptr;
+
   bool has_position() const { return p0 != nullptr; }
 };
 

@@ -30,6 +30,9 @@ struct NetShape {
   // NetInput::start_q / start_held; the parameters do not depend on it.
   bool last_visible_start = false;
   std::vector<float> start_mean;
+  // Calibration (ModelConfig::rotation_noise_scale, position_noise_scale): [horizon] each, empty
+  // = 1. Only the inference side reads them (MotronPoseForecaster's samples and covariances).
+  std::vector<float> rotation_noise_scale, position_noise_scale;
 
   int nodes() const { return joints + (position ? 1 : 0); }
   int types() const { return joint_types + (position ? 1 : 0); }

@@ -284,7 +284,7 @@ def main():
                      f"occluded joints hold {levels_at(s, 80, 'occluded')} at 80 ms, "
                      f"{levels_at(s, 400, 'occluded')} at 400 ms and "
                      f"{levels_at(s, 1000, 'occluded')} at 1000 ms, with a 90 % radius of "
-                     f"{span(rls, 0)} mm (at 400 ms: {both})")
+                     f"{span(rls, 0)} mm (at 400 ms: {both}).")
         read.append(text)
     if "h36m_occ" in runs:
         r = runs["h36m_occ"]

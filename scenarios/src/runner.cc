@@ -108,15 +108,7 @@ RunSummary run_scenario(const Scenario& scenario, const RunOptions& opt) {
   Setup st(scenario);
   RunState r(st, opt, t_start);
   for (r.k = 0; r.k < r.steps; ++r.k) {
-    r.t = r.k * r.dt;
-    r.query_step = r.k % st.s.forecast_every == 0;
-    replay_human(r);
-    read_distances(r);
-    sense(r);
-    feed_forecaster(r);
-    score_forecast(r);
-    aim_and_plan(r);
-    decide_safety(r);
+    step_until_decision(r);
     render_frame(r);
     if (record_task(r)) {
       // The step that succeeds counts; no physics follows it.

@@ -172,6 +172,9 @@ void feed_forecaster(RunState& r);
 void score_forecast(RunState& r);
 void aim_and_plan(RunState& r);
 void decide_safety(RunState& r);
+// Step r.k from its time up to the safety decision: replay_human ... decide_safety in order. The
+// whole-run loop (runner.cc) and the step-wise session (runner_session.cc) share it.
+void step_until_decision(RunState& r);
 void render_frame(RunState& r);
 bool record_task(RunState& r);
 void step_physics(RunState& r);

@@ -31,15 +31,7 @@ ScenarioSession::~ScenarioSession() = default;
 
 void ScenarioSession::begin_step() {
   RunState& r = impl_->r;
-  r.t = r.k * r.dt;
-  r.query_step = r.k % r.st.s.forecast_every == 0;
-  replay_human(r);
-  read_distances(r);
-  sense(r);
-  feed_forecaster(r);
-  score_forecast(r);
-  aim_and_plan(r);
-  decide_safety(r);
+  step_until_decision(r);
   const Vec3d target = r.st.hand >= 0 ? r.true_world[size_t(r.st.hand)] : Vec3d::Zero();
   impl_->task_error = r.st.task->task_error(target, r.d);
 }

@@ -380,6 +380,18 @@ void decide_safety(RunState& r) {
   r.dec = dec;
 }
 
+void step_until_decision(RunState& r) {
+  r.t = r.k * r.dt;
+  r.query_step = r.k % r.st.s.forecast_every == 0;
+  replay_human(r);
+  read_distances(r);
+  sense(r);
+  feed_forecaster(r);
+  score_forecast(r);
+  aim_and_plan(r);
+  decide_safety(r);
+}
+
 // One video frame (rendering on): the scene before physics, the forecast and a status line
 // naming the safety state.
 void render_frame(RunState& r) {

@@ -148,7 +148,10 @@ class PyScenario {
       a = arr.data()[0];
       scale = &a;
     }
-    const double applied = scale ? std::clamp(std::isfinite(a) ? a : 0.0, 0.0, 1.0) : layer_scale;
+    // The command passes through the safety layer (ScenarioSession::step): never faster than it.
+    const double applied =
+        scale ? std::min(std::clamp(std::isfinite(a) ? a : 0.0, 0.0, 1.0), layer_scale)
+              : layer_scale;
     {
       py::gil_scoped_release release;
       session_->step(scale);
@@ -318,7 +321,9 @@ void init_scenario(py::module_& m) {
       "A closed-loop scenario one control step at a time, with Gymnasium's signatures (no "
       "dependency on it): reset(seed) -> (obs, info), step(action) -> (obs, reward, terminated, "
       "truncated, info). The action is the robot's speed scale in [0, 1] for this control step, "
-      "in place of the safety layer's (None keeps the layer's decision, obs['safety']); run to "
+      "passed through the safety layer: the robot moves at the smaller of the action and the "
+      "layer's scale (obs['safety']; None keeps the layer's decision; a scenario with "
+      "safety.rule none lets any action through); run to "
       "the end with None it is run_scenario. Reward: task error removed this step (m) minus "
       "contact_penalty per step in contact, plus success_bonus when the task is done. The last "
       "step's info holds summary, results and results_csv as run_scenario returns them.")

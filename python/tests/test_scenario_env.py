@@ -82,12 +82,36 @@ def test_actions_move_the_robot(ms):
     moved = np.linalg.norm(full[-1]["robot_qpos"][:2] - full[0]["robot_qpos"][:2])
     assert moved > 0.3 and total > 0.3
     assert info1["applied_scale"] == 1.0
-    # Out-of-range scales are clamped.
+    # Out-of-range scales are clamped (then capped by the layer's scale).
     obs, info = env.reset()
     obs, r, term, trunc, info = env.step(7.0)
-    assert info["applied_scale"] == 1.0
+    assert info["applied_scale"] == min(1.0, info["layer_scale"])
+    obs, r, term, trunc, info = env.step(-3.0)
+    assert info["applied_scale"] == 0.0
     with pytest.raises(ms.Error, match="speed scale"):
         env.step([0.5, 0.5])
+
+
+def test_actions_pass_through_the_safety_layer(ms):
+    # A policy that always asks for full speed moves at the layer's scale wherever the layer
+    # slows or stops the robot (the person crosses its path), and at full speed elsewhere.
+    env = ms.Scenario(CROSSING)
+    obs, info = env.reset()
+    capped = 0
+    while True:
+        layer = obs["safety"]["scale"]
+        obs, r, term, trunc, info = env.step(1.0)
+        assert info["layer_scale"] == layer
+        assert info["applied_scale"] == min(1.0, layer)
+        capped += layer < 1.0
+        if term or trunc:
+            break
+    assert capped > 0
+    # Without a safety layer every action goes through.
+    free = ms.Scenario(CROSSING, {"safety.rule": "none", "duration_ms": 1000})
+    obs, info = free.reset()
+    obs, r, term, trunc, info = free.step(1.0)
+    assert info["applied_scale"] == 1.0
 
 
 def test_seeds(ms):

@@ -41,8 +41,10 @@ void ScenarioSession::step(const double* scale) {
   RunState& r = impl_->r;
   if (scale) {
     const double a = std::isfinite(*scale) ? std::clamp(*scale, 0.0, 1.0) : 0.0;
-    r.dec.scale = a;
-    r.dec.stop = a == 0;
+    // The caller's command passes through the safety layer: slower than the layer allows, never
+    // faster (a scenario with safety.rule none allows any scale).
+    r.dec.scale = std::min(a, r.dec.scale);
+    r.dec.stop = r.dec.scale == 0;
   }
   render_frame(r);
   bool end = false;

@@ -27,7 +27,8 @@ class ScenarioSession {
   ~ScenarioSession();
 
   // Finishes the current step with the safety layer's decision (scale == nullptr) or with the
-  // speed scale *scale (clamped to [0, 1]) in its place, then runs the next step to its
+  // speed scale *scale (clamped to [0, 1]) passed through it: the robot moves at the smaller of
+  // *scale and the layer's scale (safety.rule none: *scale), then runs the next step to its
   // decision unless the run ended: the task succeeded at this step (success(), no physics
   // follows, as in run_scenario) or the scenario's duration is used up. At the end the run-level
   // figures are made and the files written (summary()). Throws motron::Error after the end.

@@ -198,14 +198,16 @@ occluded_start=$(awk '$1 == "occluded_start:" {print $2}' "$OUT/sim_model_info.t
     bash scripts/calibration_table.sh "$OUT/calibration" "$S6"
   fi
   cat <<'EOF'
-Follow-up (not built): a calibration option. Where the direction changes with the horizon (the
-H3.6M model's reading above: too wide at 80 ms, too narrow from a few hundred ms on), one
-covariance temperature cannot fix it. It would need a per-step temperature tau_t, fitted on
-validation windows by bisection on `coverage_90` with Sigma_t scaled by tau_t before sampling,
-and stored in the checkpoint. Where the mismatch is one of shape (a core too wide with tails too
-thin, as the reading says of the simulator model when it finds it), a temperature moves every
-level in the same direction and helps little; a heavier-tailed sampling or a per-level
-(conformal) radius inflation would fit it better.
+The calibration option: `motron-sim calibrate` fits a factor per step on the samples' spread
+around their mode's mean, by bisection on `coverage_90` on validation windows, and stores it in
+the checkpoint ([calibration.md](calibration.md)). The direction changes with the horizon (the
+H3.6M model: too wide at 80 ms, too narrow from a few hundred ms on), which one temperature could
+not fix; a factor per step does, at the fitted level. Where the mismatch is one of shape (a core
+too wide with tails too thin, as the reading says of the simulator model when it finds it), a
+factor moves every level in the same direction and helps little; a heavier-tailed sampling or a
+per-level (conformal) radius inflation would fit it better. The coverage before and after, on
+other windows than the fitting ones, is in calibration.md; the tables above are of the shipped,
+uncalibrated files.
 EOF
   AUG=docs/results_parts/augmentation.md
   if [ -f "$AUG" ]; then

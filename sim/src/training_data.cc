@@ -93,12 +93,14 @@ TrainingSequence to_sequence(const Clip& clip, const std::vector<int>& dyn, std:
 }
 
 // The stored mask of a clip of an augmented set (docs/augmentation.md): a clip
-// DIR/clips/NAME.mclip whose DIR holds an augment.yaml of a known format has the mask
+// DIR/clips/NAME.mclip (or NAME.bvh, a BVH set) whose DIR holds an augment.yaml of a known format has the mask
 // DIR/masks/NAME.mask.csv if that file exists. Returns "" for every other clip. Throws for an
 // augment.yaml of another format or version.
 std::string stored_mask_path(const std::string& clip_path) {
   const fs::path p(clip_path);
-  if (p.parent_path().filename() != "clips" || p.extension() != ".mclip") return "";
+  if (p.parent_path().filename() != "clips" ||
+      (p.extension() != ".mclip" && p.extension() != ".bvh"))
+    return "";
   const fs::path dir = p.parent_path().parent_path();
   const fs::path manifest = dir / "augment.yaml";
   std::error_code ec;

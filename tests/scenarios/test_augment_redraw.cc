@@ -9,6 +9,7 @@
 #include "motron/error.h"
 #include "motron/scenarios/augment.h"
 #include "motron/sim/mocap_import.h"
+#include "motron/sim/training_data.h"
 #include "motron/visibility_mask.h"
 #include "scenarios/scenario_test_util.h"
 
@@ -126,6 +127,30 @@ TEST(AugmentExclude, HeldOutClipsStayOutOfTheSet) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("exclude.0"), std::string::npos) << e.what();
   }
+}
+
+// A BVH set's masks (augment --format bvh: clips/ID.bvh beside masks/ID.mask.csv) are found for
+// training as an .mclip set's are, and fit the re-imported clip.
+TEST(AugmentExclude, ABvhSetsMasksAreFoundForTraining) {
+  const std::string dir = test::scratch_dir("augment_bvh_masks");
+  fs::remove_all(dir + "/set");
+  AugmentSpec spec = parse_augment_spec(
+      "sources: [" + test::source_path("assets/mocap/dataset-1_bow_normal_001.bvh.gz") +
+          "]\nocclusion:\n  - type: random_dropout\n    rate: 0.5\n",
+      dir + "/spec.yaml");
+  spec.format = AugmentFormat::kBvh;
+  write_augmented_set(spec, dir + "/set");
+  const std::string clip = dir + "/set/clips/00000.bvh";
+  ASSERT_TRUE(fs::exists(clip));
+  const std::string mask = sim::augmented_clip_mask_path(clip);
+  EXPECT_EQ(mask, dir + "/set/masks/00000.mask.csv");
+  const Clip c = sim::import_clip(clip);
+  const VisibilityMask m = load_mask_csv(mask, c.num_joints(), c.num_frames());
+  EXPECT_GT(m.occluded_fraction(), 0.0);
+  // A .bvh outside an augmented set has none.
+  EXPECT_EQ(sim::augmented_clip_mask_path(
+                test::source_path("assets/mocap/dataset-1_bow_normal_001.bvh.gz")),
+            "");
 }
 
 }  // namespace

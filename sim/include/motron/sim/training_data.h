@@ -30,7 +30,7 @@ std::vector<std::string> list_clip_files(const std::vector<std::string>& paths,
                                          const std::vector<std::string>& exclude = {},
                                          int* excluded = nullptr);
 
-// The stored visibility mask of a clip of an augmented set (DIR/clips/NAME.mclip with
+// The stored visibility mask of a clip of an augmented set (DIR/clips/NAME.mclip or .bvh with
 // DIR/augment.yaml and DIR/masks/NAME.mask.csv), or "" for a clip without one. Throws
 // motron::Error for an augment.yaml of an unknown format or version.
 std::string augmented_clip_mask_path(const std::string& clip_path);

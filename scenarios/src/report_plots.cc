@@ -171,6 +171,8 @@ std::string bar_script(const PlotSpec& p) {
     for (const Point& pt : s.points)
       for (double v : {pt.cell.mean, pt.cell.lo})
         if (std::isfinite(v)) low = std::min(low, v);
+  // Room under the axis for labels wrapped onto three lines, and the axis title below them.
+  gp << "set bmargin 7\nset xlabel offset 0,-2\n";
   gp << "set style data histograms\nset style histogram errorbars gap 2 lw 1\n"
         "set style fill solid 0.6 border -1\nset boxwidth 0.9\nset xzeroaxis lt -1\nset yrange ["
      << (low < 0 ? gp_number(1.15 * low) : std::string("0")) << ":*]\n";
@@ -194,7 +196,12 @@ std::string bar_script(const PlotSpec& p) {
 
 void gnuplot_svg(const PlotSpec& p, const std::string& svg_path) {
   std::ostringstream gp;
-  gp << "set terminal svg size 960,500 noenhanced font 'sans,12' background rgb 'white'\n"
+  // Bar charts get about 120 px per category beyond six, so that the wrapped labels of eight
+  // forecasters and rules do not run into each other.
+  const size_t n_cats = p.bars ? categories(p).size() : 0;
+  const int width = n_cats > 6 ? 960 + 120 * int(n_cats - 6) : 960;
+  gp << "set terminal svg size " << width
+     << ",500 noenhanced font 'sans,12' background rgb 'white'\n"
      << "set output " << gp_quote(svg_path) << "\n"
      << "set title " << gp_quote(p.title) << "\nset xlabel " << gp_quote(p.xlabel)
      << "\nset ylabel " << gp_quote(p.ylabel) << "\n"

@@ -49,6 +49,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(forecasting)
+add_subdirectory(forecasting/config)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(scenarios)

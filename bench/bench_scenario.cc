@@ -37,10 +37,10 @@
 #include <vector>
 
 #include "motron/kinematics.h"
-#include "motron/scenarios/forecaster_setup.h"
-#include "motron/scenarios/runner.h"
+#include "motron/scenarios/runner/forecaster_setup.h"
+#include "motron/scenarios/runner/runner.h"
 #include "motron/sim/mocap_import.h"
-#include "motron/scenarios/scenario_yaml.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
 
 namespace motron::scenarios {
 namespace {

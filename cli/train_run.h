@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "motron/scenarios/config_yaml.h"
+#include "motron/config/config_yaml.h"
 #include "motron/skeleton.h"
 
 namespace motron::cli {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "motron/scenarios/augment.h"
+#include "motron/scenarios/augment/augment.h"
 #include "verbs.h"
 
 namespace motron::cli {

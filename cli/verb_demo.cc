@@ -16,9 +16,9 @@
 
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
-#include "motron/scenarios/report.h"
-#include "motron/scenarios/study.h"
-#include "motron/scenarios/study_driver.h"
+#include "motron/scenarios/report/report.h"
+#include "motron/scenarios/study/study.h"
+#include "motron/scenarios/study/study_driver.h"
 #include "motron/sim/mocap_import.h"
 #include "render_run.h"
 #include "replay_common.h"

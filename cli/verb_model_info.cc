@@ -11,7 +11,7 @@
 #include "motron/model/config_fields.h"
 #include "motron/model/model_setup.h"
 #include "motron/model/params.h"
-#include "motron/scenarios/config_yaml.h"
+#include "motron/config/config_yaml.h"
 #include "train_run.h"
 #include "verbs.h"
 

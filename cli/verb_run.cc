@@ -7,8 +7,8 @@
 #include <iostream>
 
 #include "motron/error.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/scenario_yaml.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
 #include "verbs.h"
 
 namespace motron::cli {

@@ -9,9 +9,9 @@
 #include <iostream>
 
 #include "motron/error.h"
-#include "motron/scenarios/report.h"
-#include "motron/scenarios/study.h"
-#include "motron/scenarios/study_driver.h"
+#include "motron/scenarios/report/report.h"
+#include "motron/scenarios/study/study.h"
+#include "motron/scenarios/study/study_driver.h"
 #include "verbs.h"
 
 namespace motron::cli {

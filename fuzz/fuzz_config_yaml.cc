@@ -1,7 +1,7 @@
 // Training/model configuration files (configs/*.yaml) through load_config_yaml: YAML syntax,
 // sections, field kinds and the range checks of check_config.
 #include "fuzz_util.h"
-#include "motron/scenarios/config_yaml.h"
+#include "motron/config/config_yaml.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string path = motron::fuzz::scratch_dir() + "/configs/input.yaml";

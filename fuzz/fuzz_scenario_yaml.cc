@@ -2,7 +2,7 @@
 // the project (fuzz_util.h), so the examples' relative clip and checkpoint paths resolve and
 // mutations get past the file checks into the rest of the scenario.
 #include "fuzz_util.h"
-#include "motron/scenarios/scenario_yaml.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string path = motron::fuzz::scratch_dir() + "/scenarios/examples/input.yaml";

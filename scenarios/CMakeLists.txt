@@ -1,44 +1,49 @@
 # Scenario runs: a replayed human, a robot and its task in one MuJoCo scene, occlusion and
-# sensor models, the forecaster in the loop, a forecast-aware safety layer, per-run outputs.
-# Ties sim/, forecasting/ and render/ together; yaml-cpp for scenario files.
-# Strict YAML reading for every configuration file: training configs (config_yaml.h) and the
-# scenario and study files (yaml_fields.h). No MuJoCo: the CLI's train verb needs only this.
-add_library(motron_config src/yaml_fields.cc src/config_yaml.cc)
-target_include_directories(motron_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(motron_config PUBLIC motron_forecasting yaml-cpp)
-
+# sensor models, the forecaster in the loop, a forecast-aware safety layer, per-run outputs,
+# studies over many runs, their reports, and augmented training sets. Ties sim/, forecasting/
+# and render/ together; yaml-cpp (through motron_config) for scenario and study files.
+#
+# One folder per concern; src/ROOM/ implements include/motron/scenarios/ROOM/ (docs/architecture.md).
 add_library(motron_scenarios
-  src/observation.cc
-  src/occlusion_dropout.cc
-  src/occlusion_dropped_frames.cc
-  src/occlusion_limbs.cc
-  src/occlusion_line_of_sight.cc
-  src/occlusion_rotation_noise.cc
-  src/scenario_yaml.cc
-  src/scene.cc
-  src/mjcf_text.cc
-  src/geometry.cc
-  src/iso_limits.cc
-  src/zone.cc
-  src/safety.cc
-  src/held_out.cc
-  src/task_control.cc
-  src/forecaster_setup.cc
-  src/run_metrics.cc
-  src/runner.cc
-  src/runner_setup.cc
-  src/runner_stages.cc
-  src/runner_outputs.cc
-  src/runner_session.cc
-  src/contacts.cc
-  src/run_render.cc
-  src/study.cc
-  src/study_driver.cc
-  src/report.cc
-  src/report_plots.cc
-  src/augment_yaml.cc
-  src/augment_mask.cc
-  src/augment.cc
+  # scenario/: the Scenario struct and its file reader
+  src/scenario/scenario_yaml.cc
+  # occlusion/: what the sensor delivers, and the models that degrade it
+  src/occlusion/observation.cc
+  src/occlusion/occlusion_dropout.cc
+  src/occlusion/occlusion_dropped_frames.cc
+  src/occlusion/occlusion_limbs.cc
+  src/occlusion/occlusion_line_of_sight.cc
+  src/occlusion/occlusion_rotation_noise.cc
+  # scene/: the MuJoCo scene, robots and their task controllers, contacts, the collaborative zone
+  src/scene/scene.cc
+  src/scene/mjcf_text.cc
+  src/scene/geometry.cc
+  src/scene/zone.cc
+  src/scene/contacts.cc
+  src/scene/task_control.cc
+  # safety/: the forecast-aware safety layer and the ISO figures it derives
+  src/safety/iso_limits.cc
+  src/safety/safety.cc
+  # runner/: one run, headless or stepped, its forecaster, metrics, outputs and video
+  src/runner/held_out.cc
+  src/runner/forecaster_setup.cc
+  src/runner/run_metrics.cc
+  src/runner/runner.cc
+  src/runner/runner_setup.cc
+  src/runner/runner_stages.cc
+  src/runner/runner_outputs.cc
+  src/runner/runner_session.cc
+  src/runner/run_render.cc
+  # study/: study files expanded into runs, and the process-parallel driver
+  src/study/study.cc
+  src/study/study_driver.cc
+  # report/: the study's report page and its plots
+  src/report/report.cc
+  src/report/report_plots.cc
+  # augment/: augmented training sets with stored occlusion masks
+  src/augment/augment_yaml.cc
+  src/augment/augment_mask.cc
+  src/augment/augment.cc
 )
 target_include_directories(motron_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_scenarios PUBLIC motron_sim motron_render motron_forecasting

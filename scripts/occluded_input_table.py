@@ -15,7 +15,7 @@ import sys
 
 def label(forecaster, occluded_input):
     """The table's forecaster label: Motron's with its occluded input as the study's own
-    summary spells it ("motron (last seen)", scenarios/src/study.cc), "motron (identity)" for
+    summary spells it ("motron (last seen)", scenarios/src/study/study.cc), "motron (identity)" for
     the default."""
     if forecaster != "motron":
         return forecaster

@@ -7,9 +7,9 @@
 
 #include "bindings.h"
 #include "motron/error.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/scenario_yaml.h"
-#include "motron/scenarios/session.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
+#include "motron/scenarios/runner/session.h"
 
 namespace motron::python {
 

@@ -16,7 +16,7 @@
 #include "motron/model/checkpoint.h"
 #include "motron/model/model_setup.h"
 #include "motron/model/params.h"
-#include "motron/scenarios/config_yaml.h"
+#include "motron/config/config_yaml.h"
 #include "train_run.h"
 
 namespace motron::cli {

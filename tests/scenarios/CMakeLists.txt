@@ -9,6 +9,7 @@ motron_add_test(test_occlusion SOURCES test_occlusion.cc LIBS motron_scenarios)
 # Studies (docs/studies.md): expansion and refusals; the study/merge/report CLI (shards + merge
 # byte-identical to one unsharded run, SIGKILL mid-study then rerun, a failing run recorded).
 motron_add_test(test_study SOURCES test_study.cc LIBS motron_scenarios)
+target_include_directories(test_study PRIVATE ${CMAKE_SOURCE_DIR}/scenarios/src)
 
 # Scenario files (fields, units, errors naming file/line/field, --set) and closed-loop runs
 # (reproducibility, oracle, safety stop / no stop, line of sight, outputs).
@@ -30,21 +31,21 @@ target_include_directories(test_augment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 motron_add_test(test_augment_redraw SOURCES test_augment_redraw.cc LIBS motron_scenarios)
 target_include_directories(test_augment_redraw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
-# Training configuration files (motron_config, scenarios/src/config_yaml.cc): the shipped configs
+# Training configuration files (motron_config, forecasting/config/src/config_yaml.cc): the shipped configs
 # and every kind of error, with file and line.
 motron_add_test(test_training_config_yaml SOURCES test_config_yaml.cc LIBS motron_config)
 
-# Point-geom distances for the safety rules (scenarios/src/geometry.cc): primitives in closed
+# Point-geom distances for the safety rules (scenarios/src/scene/geometry.cc): primitives in closed
 # form, lower bounds, mesh geoms as their vertex box, unsupported types refused.
 motron_add_test(test_geometry SOURCES test_geometry.cc LIBS motron_scenarios)
 target_include_directories(test_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
-# ISO figures (scenarios/src/iso_limits.cc): ISO 13855's C, ISO/TS 15066's transient speed for
+# ISO figures (scenarios/src/safety/iso_limits.cc): ISO 13855's C, ISO/TS 15066's transient speed for
 # the hand and the effective robot mass, hand-computed values and the shipped UR5e's figures.
 motron_add_test(test_iso_limits SOURCES test_iso_limits.cc LIBS motron_scenarios)
 target_include_directories(test_iso_limits PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
-# The collaborative zone per extent (scenarios/src/zone.cc) on the Bandai and H3.6M skeletons.
+# The collaborative zone per extent (scenarios/src/scene/zone.cc) on the Bandai and H3.6M skeletons.
 motron_add_test(test_zone SOURCES test_zone.cc LIBS motron_scenarios)
 target_include_directories(test_zone PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 

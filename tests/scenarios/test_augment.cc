@@ -11,7 +11,7 @@
 #include "motron/clip_io.h"
 #include "motron/clip_ops.h"
 #include "motron/error.h"
-#include "motron/scenarios/augment.h"
+#include "motron/scenarios/augment/augment.h"
 #include "motron/sim/mocap_import.h"
 #include "motron/visibility_mask.h"
 #include "scenarios/scenario_test_util.h"

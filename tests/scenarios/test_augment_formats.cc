@@ -9,7 +9,7 @@
 
 #include "motron/clip_io.h"
 #include "motron/error.h"
-#include "motron/scenarios/augment.h"
+#include "motron/scenarios/augment/augment.h"
 #include "motron/sim/clip_npz.h"
 #include "motron/sim/mocap_import.h"
 #include "motron/visibility_mask.h"

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "motron/error.h"
-#include "motron/scenarios/augment.h"
+#include "motron/scenarios/augment/augment.h"
 #include "motron/sim/mocap_import.h"
 #include "motron/sim/training_data.h"
 #include "motron/visibility_mask.h"

@@ -7,12 +7,12 @@
 #include <set>
 
 #include "motron/error.h"
-#include "motron/scenarios/held_out.h"
-#include "motron/scenarios/report.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/scenario_yaml.h"
-#include "motron/scenarios/study.h"
-#include "runner_internal.h"
+#include "motron/scenarios/runner/held_out.h"
+#include "motron/scenarios/report/report.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
+#include "motron/scenarios/study/study.h"
+#include "runner/runner_internal.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {

@@ -5,7 +5,7 @@
 
 #include "../test_util.h"
 #include "motron/error.h"
-#include "motron/scenarios/config_yaml.h"
+#include "motron/config/config_yaml.h"
 
 namespace motron::cli {
 namespace {

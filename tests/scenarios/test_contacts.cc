@@ -9,10 +9,10 @@
 #include <regex>
 #include <sstream>
 
-#include "motron/scenarios/contacts.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/scenario_yaml.h"
-#include "runner_internal.h"
+#include "motron/scenarios/scene/contacts.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
+#include "runner/runner_internal.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {

@@ -1,4 +1,4 @@
-// Point-to-geom distances (scenarios/src/geometry.cc): closed-form values for the primitives,
+// Point-to-geom distances (scenarios/src/scene/geometry.cc): closed-form values for the primitives,
 // lower bounds where the shape is approximated, mesh geoms measured as their vertex box (so a
 // robot with mesh collision geoms is seen by the safety rules), and unsupported types refused.
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <string>
 
 #include "motron/error.h"
-#include "motron/scenarios/geometry.h"
+#include "motron/scenarios/scene/geometry.h"
 #include "test_util.h"
 
 namespace motron::scenarios {

@@ -1,4 +1,4 @@
-// ISO figures (scenarios/src/iso_limits.cc) against hand-computed values, and the shipped
+// ISO figures (scenarios/src/safety/iso_limits.cc) against hand-computed values, and the shipped
 // UR5e's effective mass and power-and-force-limiting speed (printed; docs/scenarios.md quotes
 // them in "Collaborative zone and ISO figures").
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "motron/error.h"
-#include "motron/scenarios/iso_limits.h"
+#include "motron/scenarios/safety/iso_limits.h"
 #include "test_util.h"
 
 namespace motron::scenarios {

@@ -12,7 +12,7 @@
 
 #include "../test_util.h"
 #include "motron/error.h"
-#include "motron/scenarios/occlusion.h"
+#include "motron/scenarios/occlusion/occlusion.h"
 #include "motron/sim/mocap_import.h"
 #include "motron/sim/mujoco_util.h"
 

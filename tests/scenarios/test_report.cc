@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "motron/scenarios/run_render.h"
-#include "motron/scenarios/scenario_yaml.h"
-#include "report_internal.h"
-#include "runner_internal.h"
+#include "motron/scenarios/runner/run_render.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
+#include "report/report_internal.h"
+#include "runner/runner_internal.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {

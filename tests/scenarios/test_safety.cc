@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "motron/kinematics.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/safety.h"
-#include "motron/scenarios/scenario_yaml.h"
-#include "runner_internal.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/safety/safety.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
+#include "runner/runner_internal.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {

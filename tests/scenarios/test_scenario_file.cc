@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "motron/error.h"
-#include "motron/scenarios/forecaster_setup.h"
-#include "motron/scenarios/scenario_yaml.h"
+#include "motron/scenarios/runner/forecaster_setup.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
 #include "motron/sim/mocap_import.h"
 #include "scenario_test_util.h"
 

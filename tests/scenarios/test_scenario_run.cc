@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "motron/error.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/scenario_yaml.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {

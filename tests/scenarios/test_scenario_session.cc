@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "motron/error.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/scenario_yaml.h"
-#include "motron/scenarios/session.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
+#include "motron/scenarios/runner/session.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {

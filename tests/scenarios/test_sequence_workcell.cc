@@ -15,10 +15,10 @@
 
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
-#include "motron/scenarios/held_out.h"
-#include "motron/scenarios/runner.h"
-#include "motron/scenarios/scenario_yaml.h"
-#include "runner_internal.h"
+#include "motron/scenarios/runner/held_out.h"
+#include "motron/scenarios/runner/runner.h"
+#include "motron/scenarios/scenario/scenario_yaml.h"
+#include "runner/runner_internal.h"
 #include "scenario_test_util.h"
 
 namespace motron::scenarios {

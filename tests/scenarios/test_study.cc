@@ -10,8 +10,8 @@
 #include "../test_util.h"
 #include "motron/error.h"
 #include "motron/io/binary_io.h"
-#include "motron/scenarios/study.h"
-#include "motron/scenarios/study_driver.h"
+#include "motron/scenarios/study/study.h"
+#include "motron/scenarios/study/study_driver.h"
 
 namespace motron::scenarios {
 namespace {
@@ -346,7 +346,7 @@ TEST(Study, CsvCells) {
 }  // namespace motron::scenarios
 
 // The report's statistics: 95% Student-t intervals.
-#include "../../scenarios/src/report_internal.h"
+#include "report/report_internal.h"
 
 namespace motron::scenarios::report {
 namespace {

@@ -1,11 +1,11 @@
-// The collaborative zone per extent (scenarios/src/zone.cc) on the two rigs the project ships:
+// The collaborative zone per extent (scenarios/src/scene/zone.cc) on the two rigs the project ships:
 // the Bandai BVH skeleton (assets/mocap) and the Human3.6M skeleton (forecasting/).
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "motron/scenarios/zone.h"
+#include "motron/scenarios/scene/zone.h"
 #include "motron/sim/mocap_import.h"
 #include "scenario_test_util.h"
 

@@ -2,9 +2,13 @@
 # Builds the libFuzzer harnesses of fuzz/ in build-fuzz (clang, AddressSanitizer and
 # UndefinedBehaviorSanitizer) and runs each one for a fixed number of inputs, one harness at a
 # time. Exits non-zero if any harness crashed, leaked, hit a sanitizer report, threw something
-# other than motron::Error or timed out on an input. docs/FUZZING.md describes the harnesses.
+# other than motron::Error, timed out on an input, or was stopped by the time limit before RUNS
+# inputs (a pass that ran fewer inputs than asked is not the pass asked for). docs/FUZZING.md
+# describes the harnesses.
 # Usage: scripts/fuzz.sh [RUNS] [HARNESS...]   (default 2000 inputs each, every harness)
-# Environment: FUZZ_MAX_TIME (seconds per harness, a safety net; default RUNS/20 + 120),
+# Environment: FUZZ_MAX_TIME (seconds per harness, a safety net against a harness that slows to a
+#              crawl; default RUNS/10 + 240: 440 s for CI's 2,000 inputs, ten times the slowest
+#              harness's 43 s measured in docs/FUZZING.md, so a loaded machine does not trip it),
 #              FUZZ_TIMEOUT (seconds per input, default 10).
 # Needs the packages of scripts/setup.sh; installs clang's fuzzer runtime itself when missing.
 set -euo pipefail
@@ -17,7 +21,7 @@ if [ $# -gt 0 ]; then HARNESSES=("$@"); fi
 for h in "${HARNESSES[@]}"; do
   case " ${ALL[*]} " in *" $h "*) ;; *) echo "fuzz: unknown harness '$h' (known: ${ALL[*]})" >&2; exit 2 ;; esac
 done
-MAX_TIME="${FUZZ_MAX_TIME:-$(( RUNS / 20 + 120 ))}"
+MAX_TIME="${FUZZ_MAX_TIME:-$(( RUNS / 10 + 240 ))}"
 TIMEOUT="${FUZZ_TIMEOUT:-10}"
 B=build-fuzz
 
@@ -99,8 +103,12 @@ for h in "${HARNESSES[@]}"; do
     status="FAILED (exit $rc; see $log)"
     failed=1
     grep -m3 -E "ERROR: |SUMMARY: |runtime error|terminate called|Test unit written" "$log" || true
-  elif [ "${done_runs:-0}" -lt "$RUNS" ]; then
-    status="ok, stopped by the ${MAX_TIME} s time limit"
+  elif [ -z "$done_runs" ]; then
+    status="FAILED (no final statistics in $log)"
+    failed=1
+  elif [ "$done_runs" -lt "$RUNS" ]; then
+    status="FAILED (stopped by the ${MAX_TIME} s time limit after $done_runs of $RUNS inputs)"
+    failed=1
   else
     status="ok"
   fi

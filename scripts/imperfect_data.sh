@@ -16,10 +16,13 @@ models=("bandai|assets/mocap/dataset-2_walk_normal_001.bvh.gz|models/motron_sim_
   models+=("h36m|../shared/data/h36m/S6/walking_1.txt.gz|models/motron_h36m.ckpt")
 echo "| model | case | group | predicted std 400 ms | predicted std 1000 ms | angle error 400 ms | angle error 1000 ms |"
 echo "|---|---|---|---|---|---|---|"
-# v CSV METRIC MS GROUP: one value of a run's results.csv, 3 decimals, "-" when absent.
+# v CSV METRIC MS GROUP: one value of a run's results.csv, 3 decimals; a metric the run did not
+# write stops the script naming the run and the metric (a table with a silent gap would read as
+# a result).
 v() {
   awk -F, -v m="$2" -v h="$3" -v g="$4" \
-    '$2==m && $3==h && $4==g {printf "%.3f", $5; found=1} END {if (!found) printf "-"}' "$1"
+    '$2==m && $3==h && $4==g {printf "%.3f", $5; found=1} END {exit !found}' "$1" ||
+    { echo "imperfect_data.sh: $1: no $2 at $3 ms for the $4 joints" >&2; return 1; }
 }
 for m in "${models[@]}"; do
   IFS='|' read -r name clip ckpt <<< "$m"
@@ -31,17 +34,18 @@ for m in "${models[@]}"; do
     d="$OUT/${name}_$occ"
     $B run scenarios/examples/crossing_walk.yaml --out "$d" "${sets[@]}" > "$d.log" 2>&1 ||
       { echo "imperfect_data.sh: run failed: see $d.log" >&2; tail -5 "$d.log" >&2; exit 1; }
-    # Nothing is occluded in the "none" run, so it has no occluded group; every other row is
-    # printed, a missing metric as "-", and a row with none of its metrics is an error.
+    # Nothing is occluded in the "none" run, so it has no occluded group; every other row needs
+    # all four metrics.
     groups=visible
     [ "$occ" = left_leg ] && groups="visible occluded"
     for g in $groups; do
-      vals=("$(v "$d/results.csv" predicted_rotation_std_rad 400 "$g")"
-            "$(v "$d/results.csv" predicted_rotation_std_rad 1000 "$g")"
-            "$(v "$d/results.csv" joint_angle_error_rad 400 "$g")"
-            "$(v "$d/results.csv" joint_angle_error_rad 1000 "$g")")
-      [ "${vals[*]}" = "- - - -" ] &&
-        { echo "imperfect_data.sh: $d/results.csv: no $g predicted std or angle error at 400 / 1000 ms" >&2; exit 1; }
+      vals=()
+      for mh in "predicted_rotation_std_rad 400" "predicted_rotation_std_rad 1000" \
+                "joint_angle_error_rad 400" "joint_angle_error_rad 1000"; do
+        # shellcheck disable=SC2086  # $mh is "METRIC MS" on purpose
+        x=$(v "$d/results.csv" $mh "$g") || exit 1
+        vals+=("$x")
+      done
       echo "| $name | $occ | $g | ${vals[0]} | ${vals[1]} | ${vals[2]} | ${vals[3]} |"
     done
   done

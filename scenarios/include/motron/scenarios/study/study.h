@@ -84,8 +84,10 @@ std::string study_plan_text(const Study& study);
 Study parse_study_plan(const std::string& text, const std::string& where);
 Study load_study_plan(const std::string& dir);  // DIR/plan.yaml
 bool same_plan(const Study& a, const Study& b);
-// The first input file of `recorded` whose current fingerprint in `now` differs in size or
-// FNV-1a digest, as a message naming the file ("" when none does). Files are matched by their path
+// The first input file whose fingerprint differs between `recorded` and `now`, as a message
+// naming the file ("" when none does): a file in one plan and not the other, or one whose size or
+// 64-bit FNV-1a digest (InputFile::digest) differs. Only when either plan predates the digest
+// (has_digest false) are size and CRC-32 compared instead. Files are matched by their path
 // relative to each study's base scenario folder, so plans from other machines compare too.
 std::string input_difference(const Study& recorded, const Study& now);
 // Fingerprints `study`'s inputs again (the files as they are now) and compares: "" when none

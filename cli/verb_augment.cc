@@ -1,6 +1,7 @@
 // motron-sim augment SPEC.yaml --out DIR [--format mclip|npz|bvh] [--set field=value ...]
-// An augmented training set from mocap files (scenarios/augment.h, docs/augmentation.md):
-// mirroring, rotation about the vertical, time scaling and stored occlusion masks.
+// An augmented training set from mocap files (motron/scenarios/augment/augment.h,
+// docs/augmentation.md): mirroring, rotation about the vertical, time scaling and stored
+// occlusion masks.
 #include <cstdio>
 #include <iostream>
 

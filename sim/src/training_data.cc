@@ -37,7 +37,7 @@ bool is_clip_file_name(const std::string& file_name) {
 }
 
 // An augmented set's manifest starts with "format: motron-augment" and "version: N" lines
-// (written by scenarios/augment.cc); only version 1 is known.
+// (written by scenarios/src/augment/augment.cc); only version 1 is known.
 void check_augment_manifest(const std::string& path) {
   std::ifstream in(path);
   std::string line;

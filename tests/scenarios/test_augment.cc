@@ -1,6 +1,6 @@
-// `motron-sim augment` (scenarios/augment.h, docs/augmentation.md): the spec's strict parsing,
-// the transforms, byte-identical output for a seed, line-of-sight masks behind an obstacle, the
-// atomic folder, and a short training run from an augmented set.
+// `motron-sim augment` (motron/scenarios/augment/augment.h, docs/augmentation.md): the spec's
+// strict parsing, the transforms, byte-identical output for a seed, line-of-sight masks behind an
+// obstacle, the atomic folder, and a short training run from an augmented set.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,7 +1,7 @@
-// `motron-sim augment --format mclip|npz|bvh` (scenarios/augment.h, docs/augmentation.md): the
-// same spec gives the same clips and masks in every format (.npz bit-exact with its mask
-// inside, .bvh to 1e-6 with mask CSVs beside it), the manifest names the format and the files,
-// and an .npz set is byte-identical for a seed.
+// `motron-sim augment --format mclip|npz|bvh` (motron/scenarios/augment/augment.h,
+// docs/augmentation.md): the same spec gives the same clips and masks in every format (.npz
+// bit-exact with its mask inside, .bvh to 1e-6 with mask CSVs beside it), the manifest names the
+// format and the files, and an .npz set is byte-identical for a seed.
 #include <gtest/gtest.h>
 
 #include <algorithm>

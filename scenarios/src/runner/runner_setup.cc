@@ -42,7 +42,7 @@ int hand_joint(const Scenario& s, const Skeleton& skel) {
 }
 
 // The handover zone that the safety layer and the body-distance metric leave out is
-// handover_zone(skeleton, hand, safety.zone) in motron/scenarios/zone.h: by default only the
+// handover_zone(skeleton, hand, safety.zone) in motron/scenarios/scene/zone.h: by default only the
 // hand (the wrist point and below), the collaborative zone in which ISO/TS 15066 lets contact be
 // limited by power and force instead of separation. The task is to touch that hand, so
 // separation cannot apply there; the rest of the arm stays under the separation rules.

@@ -1,6 +1,6 @@
 // Configuration of a Motron model (spec sections 3, 6, 12, 13.9). Plain data, no parsing here:
-// YAML files are read by scenarios/config_yaml.h (motron_config) (yaml-cpp stays out of the
-// embeddable core).
+// YAML files are read by motron/config/config_yaml.h (motron_config, forecasting/config/), so
+// that yaml-cpp stays out of the embeddable core.
 #pragma once
 
 #include <string>

@@ -1,6 +1,7 @@
 // A table of the fields of ModelConfig and TrainConfig: name, kind and address. One list serves
-// the YAML loader (scenarios/config_yaml.h (motron_config)), the checkpoint format (key/value, so new fields do not break
-// old files) and model-info, so a field added to config.h needs only one line here.
+// the YAML loader (motron/config/config_yaml.h, motron_config), the checkpoint format
+// (key/value, so new fields do not break old files) and model-info, so a field added to config.h
+// needs only one line here.
 #pragma once
 
 #include <string>

@@ -112,7 +112,7 @@ struct SafetySpec {
   // whole control periods), and both rules charge it.
   double reaction_s = 0.08;
   // ISO 13855 detection capability of the sensor; the ISO rule's intrusion distance C follows
-  // from it (motron/scenarios/iso_limits.h).
+  // from it (motron/scenarios/safety/iso_limits.h).
   double detection_capability_m = 0.04;
   double resume_s = 0.5;  // a protective stop lasts at least this long
   // Collaborative zone (handover): the joints left out, the distance to the zone within which the

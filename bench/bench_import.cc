@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "motron/sim/file_list.h"
 #include "motron/sim/file_reader.h"
 #include "motron/sim/mocap_import.h"
 
@@ -44,18 +45,6 @@ void BM_ReadAndGunzip(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadAndGunzip)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
-std::vector<std::string> files_with_suffix(const std::string& dir, const std::string& suffix) {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
-    const std::string p = e.path().string();
-    if (e.is_regular_file() && p.size() > suffix.size() &&
-        p.compare(p.size() - suffix.size(), suffix.size(), suffix) == 0)
-      out.push_back(p);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 int import_all() {
   struct Set {
     const char* name;
@@ -68,7 +57,7 @@ int import_all() {
       std::printf("%s: %s not present, skipped\n", s.name, s.dir.c_str());
       continue;
     }
-    const std::vector<std::string> files = files_with_suffix(s.dir, s.suffix);
+    const std::vector<std::string> files = files_with_suffix(s.dir, {s.suffix});
     long frames = 0;
     double read_s = 0;
     const auto t0 = std::chrono::steady_clock::now();

@@ -19,8 +19,9 @@
 #include "motron/scenarios/report/report.h"
 #include "motron/scenarios/study/study.h"
 #include "motron/scenarios/study/study_driver.h"
+#include "motron/sim/file_list.h"
 #include "motron/sim/mocap_import.h"
-#include "render_run.h"
+#include "motron/render/render_run.h"
 #include "replay_common.h"
 #include "verbs.h"
 
@@ -42,15 +43,6 @@ struct DemoStage {
   const char* name;
   std::function<void(const DemoContext&)> run;
 };
-
-bool is_clip_file(const fs::path& p) {
-  const std::string n = p.filename().string();
-  for (const char* ext : {".bvh", ".bvh.gz", ".txt", ".txt.gz", ".mclip"}) {
-    const std::string e = ext;
-    if (n.size() > e.size() && n.compare(n.size() - e.size(), e.size(), e) == 0) return true;
-  }
-  return false;
-}
 
 void replay_stage(const DemoContext& ctx) {
   for (const std::string& path : ctx.clip_paths) {
@@ -82,7 +74,7 @@ void forecast_video_stage(const DemoContext& ctx) {
                   model.skeleton.num_joints());
       continue;
     }
-    RenderArgs a;
+    render::RenderArgs a;
     a.clip = path;
     a.checkpoint = ctx.model_path;
     a.out = (fs::path(ctx.out_dir) / stem_of(path)).string();
@@ -159,12 +151,8 @@ void add_demo_verb(CLI::App& app) {
     ctx.out_dir = *out;
     const fs::path dir =
         mocap_dir->empty() ? fs::path(ctx.source_dir) / "assets" / "mocap" : fs::path(*mocap_dir);
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.is_regular_file() && is_clip_file(e.path()))
-        ctx.clip_paths.push_back(e.path().string());
-    if (ec) throw Error(dir.string() + ": cannot list demo clips: " + ec.message());
-    std::sort(ctx.clip_paths.begin(), ctx.clip_paths.end());
+    ctx.clip_paths = sim::files_with_suffix(dir.string(), sim::clip_file_suffixes(),
+                                            /*recursive=*/false);
     if (ctx.clip_paths.empty()) throw Error(dir.string() + ": no demo clips found");
     for (const DemoStage& stage : demo_stages()) {
       std::printf("== demo: %s (%zu clips) ==\n", stage.name, ctx.clip_paths.size());

@@ -5,6 +5,7 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)
 add_library(motron_sim
   src/mujoco_util.cc
   src/file_reader.cc
+  src/file_list.cc
   src/import_bvh.cc
   src/import_h36m.cc
   src/import_clip.cc

@@ -59,6 +59,7 @@ motron_add_test(test_training_adamw
 
 motron_add_test(test_training_checkpoint
   SOURCES forecasting/model/test_checkpoint.cc forecasting/model/test_checkpoint_compat.cc
+    forecasting/model/test_checkpoint_average.cc
   LIBS motron_forecasting)
 
 motron_add_test(test_training_batch
@@ -118,6 +119,9 @@ gtest_discover_tests(test_sim_import_all DISCOVERY_TIMEOUT 60
 motron_add_test(test_training_data
   SOURCES sim/test_training_data.cc
   LIBS motron_sim)
+
+# Listing a folder's files by name ending (sim/file_list.h): order, endings, missing folders.
+motron_add_test(test_sim_file_list SOURCES sim/test_file_list.cc LIBS motron_sim)
 
 # Stored visibility masks (augmented sets, docs/augmentation.md): the mask file, the loader, the
 # sampler (bit-identical batches without masks).

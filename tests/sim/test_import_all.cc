@@ -7,26 +7,15 @@
 
 #include "../test_util.h"
 #include "motron/kinematics.h"
+#include "motron/sim/file_list.h"
 #include "motron/sim/mocap_import.h"
 
 namespace motron::sim {
 namespace {
 
-std::vector<std::string> files_with_suffix(const std::string& dir, const std::string& suffix) {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
-    const std::string p = e.path().string();
-    if (e.is_regular_file() && p.size() > suffix.size() &&
-        p.compare(p.size() - suffix.size(), suffix.size(), suffix) == 0)
-      out.push_back(p);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 TEST(ImportAll, EveryBandaiFile) {
   MOTRON_REQUIRE_SHARED(dir, "bandai");
-  const std::vector<std::string> files = files_with_suffix(dir, ".bvh.gz");
+  const std::vector<std::string> files = files_with_suffix(dir, {".bvh.gz"});
   EXPECT_GE(files.size(), 1600u);
   long frames = 0;
   for (const std::string& f : files) {
@@ -47,7 +36,7 @@ TEST(ImportAll, EveryBandaiFile) {
 
 TEST(ImportAll, EveryH36mFile) {
   MOTRON_REQUIRE_SHARED(dir, "h36m");
-  const std::vector<std::string> files = files_with_suffix(dir, ".txt.gz");
+  const std::vector<std::string> files = files_with_suffix(dir, {".txt.gz"});
   EXPECT_GE(files.size(), 150u);
   std::map<std::string, int> methods;
   long frames = 0;

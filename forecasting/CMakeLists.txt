@@ -21,6 +21,7 @@ target_sources(motron_forecasting PRIVATE
   src/model/adamw.cc
   src/model/config_fields.cc
   src/model/checkpoint.cc
+  src/model/checkpoint_average.cc
   src/model/train_rng.cc
   src/model/training_batch.cc
   src/model/model_setup.cc

@@ -4,8 +4,9 @@
 #include <filesystem>
 
 #include "../test_util.h"
-#include "motron/error.h"
 #include "motron/config/config_yaml.h"
+#include "motron/config/split.h"
+#include "motron/error.h"
 
 namespace motron::cli {
 namespace {
@@ -148,3 +149,31 @@ TEST(ConfigYaml, ShippedConfigsLoad) {
 
 }  // namespace
 }  // namespace motron::cli
+
+// config::split_fields (motron/config/split.h): the one splitter of --set keys and CSV lines.
+namespace motron::config {
+namespace {
+
+using Fields = std::vector<std::string>;
+
+TEST(SplitFields, PlainKeepsEmptyFields) {
+  EXPECT_EQ(split_fields("safety.samples", '.'), (Fields{"safety", "samples"}));
+  EXPECT_EQ(split_fields("occlusion.0.rate", '.'), (Fields{"occlusion", "0", "rate"}));
+  EXPECT_EQ(split_fields("a..b.", '.'), (Fields{"a", "", "b", ""}));
+  EXPECT_EQ(split_fields("", '.'), (Fields{""}));
+  // Without a quote character a quote is an ordinary character.
+  EXPECT_EQ(split_fields("a.\"b.c\"", '.'), (Fields{"a", "\"b", "c\""}));
+}
+
+TEST(SplitFields, CsvQuotesHoldSeparatorsAndDoubledQuotes) {
+  EXPECT_EQ(split_fields("r0001,mae_l2,400,all,0.25", ',', '"'),
+            (Fields{"r0001", "mae_l2", "400", "all", "0.25"}));
+  EXPECT_EQ(split_fields("x,\"a,\"\"b\"\"\",y", ',', '"'), (Fields{"x", "a,\"b\"", "y"}));
+  EXPECT_EQ(split_fields("\"\",,", ',', '"'), (Fields{"", "", ""}));
+  // A NUL is data, not a quote, when no quote character is given.
+  const std::string nul("a\0,b", 4);
+  EXPECT_EQ(split_fields(nul, ','), (Fields{std::string("a\0", 2), "b"}));
+}
+
+}  // namespace
+}  // namespace motron::config

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "motron/config/split.h"
 #include "motron/error.h"
 
 namespace motron::scenarios {
@@ -35,21 +36,6 @@ YAML::Node load_yaml_file(const std::string& path) {
 
 namespace {
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 bool all_digits(const std::string& s) {
   if (s.empty()) return false;
   for (char c : s)
@@ -72,7 +58,7 @@ std::set<std::string> apply_overrides(YAML::Node root, const std::vector<std::st
     } catch (const YAML::Exception& e) {
       throw Error("--set " + o + ": the value is not valid YAML: " + e.msg);
     }
-    const std::vector<std::string> parts = split(key, '.');
+    const std::vector<std::string> parts = config::split_fields(key, '.');
     // Walk with fresh node handles: yaml-cpp's operator= on a handle would rebind, not assign.
     std::vector<YAML::Node> chain{root};
     for (size_t i = 0; i + 1 < parts.size(); ++i) {

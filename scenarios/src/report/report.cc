@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "motron/atomic_file.h"
+#include "motron/config/split.h"
 #include "motron/error.h"
 #include "motron/scenarios/runner/run_render.h"
 #include "motron/scenarios/scenario/scenario_yaml.h"
@@ -36,34 +37,6 @@ struct Row {
   double value = NAN;
 };
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cur += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 std::vector<Row> read_results(const Study& st, const std::string& dir) {
   std::map<std::string, int> index;
   for (const StudyRun& r : st.runs) index[r.id] = r.index;
@@ -72,7 +45,7 @@ std::vector<Row> read_results(const Study& st, const std::string& dir) {
   std::getline(in, line);
   std::vector<Row> rows;
   while (std::getline(in, line)) {
-    const std::vector<std::string> c = split_csv_line(line);
+    const std::vector<std::string> c = config::split_fields(line, ',', '"');
     if (c.size() < 5 || !index.count(c[0])) continue;
     const size_t n = c.size();
     Row r;

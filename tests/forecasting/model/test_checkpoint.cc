@@ -306,5 +306,99 @@ TEST(Checkpoint, WrongSkeletonIsRefused) {
   }
 }
 
+// ---------------------------------------------------------------- one record at a time
+// Each test below damages one record of a valid file and reseals it (length and CRC-32), so
+// that the loader gets past the whole-file checks to the record's own reader.
+
+// Rewrites the CRC-32 trailer after a test patched the bytes before it.
+void reseal(std::vector<uint8_t>& b) {
+  const uint32_t crc = crc32(b.data(), b.size() - 4);
+  for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = uint8_t(crc >> (8 * i));
+}
+
+// Where the bytes of the stored string `s` (u32 length, then the bytes) start.
+size_t stored_string(const std::vector<uint8_t>& b, const std::string& s) {
+  std::string needle(4, '\0');
+  for (int i = 0; i < 4; ++i) needle[i] = char(uint32_t(s.size()) >> (8 * i));
+  needle += s;
+  const auto at = std::search(b.begin(), b.end(), needle.begin(), needle.end());
+  EXPECT_NE(at, b.end()) << s;
+  return at == b.end() ? 0 : size_t(at - b.begin()) + 4;
+}
+
+std::string patched_load_error(const std::string& p, std::vector<uint8_t> b) {
+  reseal(b);
+  write_bytes(p, b);
+  return load_error(p);
+}
+
+TEST(Checkpoint, UnknownOrMistypedConfigFieldIsRefusedByName) {
+  const std::string p = test::scratch_dir("checkpoint_fields") + "/c.bin";
+  save_checkpoint(p, sample_checkpoint());
+  const std::vector<uint8_t> b = read_bytes(p);
+  const size_t at = stored_string(b, "history");
+  std::vector<uint8_t> renamed = b;
+  renamed[at + 1] = 'y';
+  std::string e = patched_load_error(p, renamed);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown model field 'hystory'"), std::string::npos) << e;
+  std::vector<uint8_t> retyped = b;
+  retyped[at + 7] = 0;  // the kind byte after the name: f64 instead of i64
+  e = patched_load_error(p, retyped);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("model field 'history' has the wrong value kind"), std::string::npos) << e;
+}
+
+TEST(Checkpoint, UnknownModelArrayIsRefusedByName) {
+  const std::string p = test::scratch_dir("checkpoint_arrays") + "/c.bin";
+  Checkpoint c = sample_checkpoint();
+  c.model.rotation_noise_scale.assign(size_t(c.model.horizon), 1.5);
+  save_checkpoint(p, c);
+  std::vector<uint8_t> b = read_bytes(p);
+  b[stored_string(b, "rotation_noise_scale") + 19] = 'f';
+  const std::string e = patched_load_error(p, b);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown model array 'rotation_noise_scalf'"), std::string::npos) << e;
+}
+
+TEST(Checkpoint, BlockOfMoreThanEightDimensionsIsRefused) {
+  const std::string p = test::scratch_dir("checkpoint_ndim") + "/c.bin";
+  Checkpoint c = sample_checkpoint();
+  c.has_training_state = false;
+  c.params.push_back({"deep", std::vector<int64_t>(9, 1), {0.5f}});
+  save_checkpoint(p, c);
+  const std::string e = load_error(p);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("block 'deep' has 9 dimensions"), std::string::npos) << e;
+}
+
+TEST(Checkpoint, OptimiserStateOfAnotherSizeIsRefused) {
+  const std::string p = test::scratch_dir("checkpoint_moments") + "/c.bin";
+  Checkpoint c = sample_checkpoint();
+  c.training.optimizer.v_max.pop_back();
+  save_checkpoint(p, c);
+  const std::string e = load_error(p);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("optimiser state does not match the parameter count"), std::string::npos) << e;
+}
+
+TEST(Checkpoint, UnknownFlagsAndDataAfterTheLastRecordAreRefused) {
+  const std::string p = test::scratch_dir("checkpoint_flags") + "/c.bin";
+  save_checkpoint(p, sample_checkpoint());
+  const std::vector<uint8_t> b = read_bytes(p);
+  std::vector<uint8_t> flags = b;
+  flags[12] = 3;  // the flags word: training state and an unknown bit
+  std::string e = patched_load_error(p, flags);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown flags 3"), std::string::npos) << e;
+  // Four bytes between the training state and the trailer, the total length patched to match.
+  std::vector<uint8_t> longer = b;
+  longer.insert(longer.end() - 4, 4, uint8_t(0));
+  for (int i = 0; i < 8; ++i) longer[16 + i] = uint8_t(uint64_t(longer.size()) >> (8 * i));
+  e = patched_load_error(p, longer);
+  EXPECT_NE(e.find(p), std::string::npos) << e;
+  EXPECT_NE(e.find("unexpected data after the last record"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace motron

@@ -15,8 +15,12 @@ add_library(motron_render
   src/renderer.cc
   src/interaction_camera.cc
   src/forecast_adapter.cc
+  src/humanoid_lookup.cc
+  src/render_run.cc
 )
 target_include_directories(motron_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${MOTRON_OSMESA_INCLUDE_DIR} ${MOTRON_LODEPNG_INCLUDE_DIR})
 target_link_libraries(motron_render PUBLIC motron_sim motron_forecasting mujoco::mujoco
   PRIVATE ${MOTRON_OSMESA_LIBRARY} ${MOTRON_LODEPNG_LIBRARY})
+# Where humanoid_models/ is found (humanoid_lookup.cc; overridable with $MOTRON_SOURCE_DIR).
+target_compile_definitions(motron_render PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

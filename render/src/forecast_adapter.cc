@@ -58,12 +58,20 @@ ForecastFrame forecast_frame(const PoseForecaster& forecaster, const Clip& clip,
   for (double h : request.horizons_s) {
     steps = std::max(steps, int(std::lround(h * request.model_fps)));
   }
-  const PoseSequence history = history_at(clip, t, forecaster.history_frames(), request.model_fps);
+  PoseSequence history = history_at(clip, t, forecaster.history_frames(), request.model_fps);
+  if (!request.occlusion.empty()) {
+    // The last value seen: k model steps before the present, none before the clip's start.
+    const double seen_t = t - request.occlusion.frames / request.model_fps;
+    const Pose seen = clip_pose_at(clip, std::max(0.0, seen_t));
+    apply_history_occlusion(request.occlusion, forecaster.occluded_input(),
+                            seen_t >= -1e-9 ? seen.local.data() : nullptr, &history);
+  }
   const Forecast fc = forecaster.predict(history, steps);
   ForecastFrame out;
   out.time_s = t;
   out.frame = int(std::lround(t * clip.fps));
   out.label = forecaster.name();
+  if (!request.occlusion.empty()) out.occluded_joints = request.occlusion.joints;
   std::vector<PoseSequence> samples;
   if (request.samples > 0 && fc.distribution) {
     samples = fc.distribution->sample(request.samples, request.seed);

@@ -1,6 +1,7 @@
 // `motron-sim render` end to end on a shipped demo clip: PNG frames, contact sheet and MP4.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -94,6 +95,78 @@ TEST(RenderCli, BadArgumentsExitWithTwo) {
   EXPECT_EQ(run("--clip " + dir + "/missing.bvh --out " + dir), 2);
   EXPECT_EQ(run("--clip " + clip + " --out " + dir + " --camera nowhere --to-ms 40"), 2);
   EXPECT_EQ(run("--clip " + clip + " --out " + dir + " --video " + dir + "/x.mp4 --width 321"), 2);
+}
+
+// Pixels below the overlay's top block (whose label line may run past in_overlay's left
+// block) and outside the legend, where `a` and `b` differ by more than 30 in a channel.
+std::vector<bool> differing_pixels(const Image& a, const Image& b) {
+  std::vector<bool> d(size_t(a.width) * a.height, false);
+  for (int y = 120; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (test::in_overlay(x, y, a.width, a.height, 1)) continue;
+      int m = 0;
+      for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(a.pixel(x, y)[c] - b.pixel(x, y)[c]));
+      d[size_t(y) * a.width + x] = m > 30;
+    }
+  return d;
+}
+
+long count(const std::vector<bool>& v) {
+  return long(std::count(v.begin(), v.end(), true));
+}
+
+// --occlude-joints: the left leg hidden over the whole 2 s history of the shipped model. Fed
+// the identity or the value last seen, Motron forecasts other poses (the red markers on the
+// human are the same in both, so what differs is the forecast), and the sampled poses are the
+// occluded forecast's: the dots (a render with --samples against one without) move too.
+TEST(RenderCli, OccludedJointsChangeTheForecastAndItsSamples) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = test::scratch_dir("render_cli_occluded");
+  const std::string common =
+      " --clip " + test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz") +
+      " --checkpoint " + test::source_path("models/motron_sim_bandai.ckpt") +
+      " --from-ms 3000 --to-ms 3000 --width 640 --height 480 --horizons-ms 400 --seed 1";
+  const std::string leg = " --occlude-joints UpperLeg_L,LowerLeg_L";
+  auto render = [&](const std::string& name, const std::string& extra) {
+    EXPECT_EQ(run(common + extra + " --out " + dir + "/" + name), 0) << name;
+    return read_png(dir + "/" + name + frame_name(0));
+  };
+  const Image seen = render("seen", " --samples 30");
+  const Image identity = render("identity", leg + " --samples 30");
+  const Image identity_plain = render("identity_plain", leg);
+  const Image last_seen = render("last_seen", leg + " --occluded-input last-seen --samples 30");
+  const Image last_seen_plain = render("last_seen_plain", leg + " --occluded-input last-seen");
+  ASSERT_EQ(identity.width, 640);
+  const long occluded_vs_seen = count(differing_pixels(identity, seen));
+  const long identity_vs_last_seen = count(differing_pixels(identity, last_seen));
+  const std::vector<bool> dots_identity = differing_pixels(identity, identity_plain);
+  const std::vector<bool> dots_last_seen = differing_pixels(last_seen, last_seen_plain);
+  long dots_moved = 0;
+  for (size_t i = 0; i < dots_identity.size(); ++i)
+    dots_moved += dots_identity[i] != dots_last_seen[i];
+  std::printf(
+      "changed pixels: occluded vs seen %ld, identity vs last-seen input %ld; sample dots "
+      "%ld and %ld, %ld of them in one picture only\n",
+      occluded_vs_seen, identity_vs_last_seen, count(dots_identity), count(dots_last_seen),
+      dots_moved);
+  EXPECT_GT(occluded_vs_seen, 500);
+  EXPECT_GT(identity_vs_last_seen, 500);
+  EXPECT_GT(count(dots_identity), 100);
+  EXPECT_GT(dots_moved, 100);
+}
+
+TEST(RenderCli, UnknownOccludedJointIsNamed) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = test::scratch_dir("render_cli_bad_joint");
+  const test::CliRun r = test::run_cli(
+      "render --clip " + test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz") +
+      " --baseline --to-ms 40 --occlude-joints UpperLeg_L,Knee_X --out " + dir);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("render: --occlude-joints: 'Knee_X' is not a dynamic joint of skeleton "
+                       "'bandai'"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(dir + frame_name(0)));
 }
 
 }  // namespace

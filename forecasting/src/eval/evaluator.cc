@@ -94,23 +94,6 @@ FlatTrajectory flatten(const Skeleton& skel, const PoseSequence& seq,
   return m;
 }
 
-// The named joints occluded over the last `history` frames (EvalOptions::occluded_joints).
-HistoryOcclusion fixed_history_occlusion(const Skeleton& skel, int history,
-                                         const std::vector<std::string>& names) {
-  HistoryOcclusion occ;
-  occ.frames = history;
-  for (const std::string& n : names) {
-    const int j = skel.index_of(n);
-    if (j < 0 || skel.is_static[size_t(j)])
-      throw Error("evaluate: --occlude-joints: '" + n + "' is not a dynamic joint of skeleton '" +
-                  skel.name + "'");
-    occ.joints.push_back(j);
-  }
-  std::sort(occ.joints.begin(), occ.joints.end());
-  occ.joints.erase(std::unique(occ.joints.begin(), occ.joints.end()), occ.joints.end());
-  return occ;
-}
-
 // Under occlusion, the imperfect-data figures per step: the mean geodesic error of the point
 // estimate and the mean predicted rotation std, over the occluded joints and over the visible
 // dynamic ones (a group with no joint in this window adds nothing).
@@ -265,9 +248,9 @@ void evaluate_windows(const std::vector<const Clip*>& clips, const std::vector<E
     const HistoryOcclusion occ =
         clip_mask ? mask_history_occlusion(*clip_mask, skel, win.present, occlusion_history)
         : fixed
-            ? fixed_history_occlusion(
+            ? named_history_occlusion(
                   skel, options.occluded_frames < 0 ? occlusion_history : options.occluded_frames,
-                  options.occluded_joints)
+                  options.occluded_joints, "evaluate: --occlude-joints")
         : options.occlusion_rate > 0
             ? draw_history_occlusion(skel, occlusion_history, options.occlusion_rate,
                                      window_seed(options.occlusion_seed, w))

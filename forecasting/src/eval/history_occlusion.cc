@@ -24,6 +24,23 @@ HistoryOcclusion draw_history_occlusion(const Skeleton& skeleton, int history, d
   return occ;
 }
 
+HistoryOcclusion named_history_occlusion(const Skeleton& skeleton, int history,
+                                         const std::vector<std::string>& names,
+                                         const std::string& what) {
+  HistoryOcclusion occ;
+  occ.frames = history;
+  for (const std::string& n : names) {
+    const int j = skeleton.index_of(n);
+    if (j < 0 || skeleton.is_static[size_t(j)])
+      throw Error(what + ": '" + n + "' is not a dynamic joint of skeleton '" + skeleton.name +
+                  "'");
+    occ.joints.push_back(j);
+  }
+  std::sort(occ.joints.begin(), occ.joints.end());
+  occ.joints.erase(std::unique(occ.joints.begin(), occ.joints.end()), occ.joints.end());
+  return occ;
+}
+
 HistoryOcclusion mask_history_occlusion(const VisibilityMask& mask, const Skeleton& skeleton,
                                         int present, int history) {
   if (mask.joints != skeleton.num_joints())

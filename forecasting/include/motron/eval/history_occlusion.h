@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "motron/eval/forecaster.h"
@@ -39,6 +40,14 @@ struct HistoryOcclusion {
 // rate outside [0, 1] or history < 1.
 HistoryOcclusion draw_history_occlusion(const Skeleton& skeleton, int history, double rate,
                                         uint64_t seed);
+
+// The named joints hidden over the last `history` frames (evaluate and render
+// --occlude-joints: the paper's occluded-leg figure), as skeleton indices, increasing, each once.
+// Throws motron::Error naming the joint, prefixed by `what` (e.g. "evaluate: --occlude-joints"),
+// when a name is not a dynamic joint of the skeleton.
+HistoryOcclusion named_history_occlusion(const Skeleton& skeleton, int history,
+                                         const std::vector<std::string>& names,
+                                         const std::string& what);
 
 // The window's part of a stored mask (an augmented set's, evaluate --stored-masks): the last
 // min(history, present + 1) frames up to `present`, dynamic joints only (the network's nodes).

@@ -11,6 +11,7 @@
 
 #include "motron/clip.h"
 #include "motron/eval/forecaster.h"
+#include "motron/eval/history_occlusion.h"
 #include "motron/render/forecast_frame.h"
 
 namespace motron::render {
@@ -27,10 +28,16 @@ struct ForecastRequest {
   double model_fps = 25;  // the forecaster's frame rate: history spacing, step length
   int samples = 0;        // sampled poses per horizon (needs a distribution); 0: none
   uint64_t seed = 1;
+  // Joints hidden in the history the forecaster sees (render --occlude-joints), entered as the
+  // forecaster's occluded_input() says; they are marked on the human. Empty: all seen.
+  HistoryOcclusion occlusion;
 };
 
 // Runs `forecaster` on the clip's history ending at time t and converts the result. Horizons
-// are rounded to whole model steps (at least one). Throws motron::Error if a forecast has the
+// are rounded to whole model steps (at least one). With request.occlusion, the history is
+// occluded as evaluate occludes a window's (apply_history_occlusion; the last value seen is the
+// clip's pose occlusion.frames model steps before t) and the sampled poses come from that
+// occluded forecast. Throws motron::Error if a forecast has the
 // wrong number of joints.
 ForecastFrame forecast_frame(const PoseForecaster& forecaster, const Clip& clip, double t,
                              const ForecastRequest& request);

@@ -326,5 +326,21 @@ TEST(AugmentSet, TrainsFromAnAugmentedSet) {
   EXPECT_TRUE(fs::exists(dir + "/run/ckpt_last.bin"));
 }
 
+// The spec's obstacles are read by the scenario's reader (read_obstacles); unnamed ones are
+// "listed" + their index, which the manifest tells apart from the drawn ones (b0s1o2).
+TEST(AugmentSpec, UnnamedListedObstaclesAreNumberedFromListed) {
+  const AugmentSpec s =
+      parse_augment_spec(std::string(kSource) +
+                             "obstacles:\n  - {position: [1, 2], size: [0.2, 0.3, 1]}\n"
+                             "  - {name: wall, position: [3, 0], size: [0.1, 2, 1], yaw_deg: 90}\n",
+                         test::source_path("configs/spec.yaml"));
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].name, "listed0");
+  EXPECT_EQ(s.obstacles[0].shape, "box");
+  EXPECT_EQ(s.obstacles[1].name, "wall");
+  EXPECT_NEAR(s.obstacles[1].yaw, M_PI / 2, 1e-12);
+  EXPECT_NE(error_of(std::string(kSource) + "obstacles:\n  - {size: [1, 1, 1]}\n"), "no error");
+}
+
 }  // namespace
 }  // namespace motron::scenarios

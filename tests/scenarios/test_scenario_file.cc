@@ -130,5 +130,20 @@ TEST(ScenarioFile, ErrorsNameFileLineAndField) {
   }
 }
 
+// read_obstacles (scenario_yaml.h), shared with the augmentation spec: an unnamed obstacle of a
+// scenario is "obstacle" + its index (docs/scenarios.md), a named one keeps its name.
+TEST(ScenarioFile, UnnamedObstaclesAreNumberedFromObstacle) {
+  const std::string dir = test::scratch_dir("scenario_obstacle_names");
+  const Scenario s = load_scenario(test::write_text(
+      dir + "/s.yaml", kGood + "obstacles:\n  - {position: [4, 4], size: [0.2, 0.2, 1]}\n"
+                               "  - {name: pillar, position: [5, 5], size: [0.2, 0.2, 1]}\n"
+                               "  - {shape: sphere, position: [6, 6, 1], size: [0.3, 0, 0]}\n"));
+  ASSERT_EQ(s.obstacles.size(), 3u);
+  EXPECT_EQ(s.obstacles[0].name, "obstacle0");
+  EXPECT_EQ(s.obstacles[1].name, "pillar");
+  EXPECT_EQ(s.obstacles[2].name, "obstacle2");
+  EXPECT_EQ(s.obstacles[2].shape, "sphere");
+}
+
 }  // namespace
 }  // namespace motron::scenarios

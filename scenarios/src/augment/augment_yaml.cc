@@ -137,12 +137,7 @@ AugmentSpec parse_augment_spec(const std::string& text, const std::string& path,
     read_block(o, &a);
     s.occlusion.push_back(a);
   }
-  for (YamlFields o : f.list_of_maps("obstacles")) {
-    ObstacleSpec spec;
-    read_obstacle(o, &spec);
-    if (spec.name.empty()) spec.name = "listed" + std::to_string(s.obstacles.size());
-    s.obstacles.push_back(spec);
-  }
+  s.obstacles = read_obstacles(f, "listed");
   f.finish();
   return s;
 }

@@ -202,6 +202,20 @@ void read_render(YamlFields f, RenderSpec* r) {
   f.finish();
 }
 
+void read_obstacle(YamlFields f, ObstacleSpec* o) {
+  f.require("position");
+  f.string("name", &o->name);
+  f.choice("shape", &o->shape, {"box", "cylinder", "sphere"});
+  f.vec3("position", &o->position);
+  f.vec3("size", &o->size);
+  for (int i = 0; i < 3; ++i)
+    if (o->size[i] < 0) f.fail("size", "half sizes must be non-negative");
+  double yaw_deg = 0;
+  f.number("yaw_deg", &yaw_deg, -360, 360);
+  o->yaw = yaw_deg * kDeg;
+  f.finish();
+}
+
 }  // namespace
 
 void read_occlusion(YamlFields f, OcclusionSpec* o) {
@@ -250,18 +264,15 @@ void read_occlusion(YamlFields f, OcclusionSpec* o) {
   f.finish();
 }
 
-void read_obstacle(YamlFields f, ObstacleSpec* o) {
-  f.require("position");
-  f.string("name", &o->name);
-  f.choice("shape", &o->shape, {"box", "cylinder", "sphere"});
-  f.vec3("position", &o->position);
-  f.vec3("size", &o->size);
-  for (int i = 0; i < 3; ++i)
-    if (o->size[i] < 0) f.fail("size", "half sizes must be non-negative");
-  double yaw_deg = 0;
-  f.number("yaw_deg", &yaw_deg, -360, 360);
-  o->yaw = yaw_deg * kDeg;
-  f.finish();
+std::vector<ObstacleSpec> read_obstacles(YamlFields& f, const std::string& default_prefix) {
+  std::vector<ObstacleSpec> out;
+  for (YamlFields o : f.list_of_maps("obstacles")) {
+    ObstacleSpec spec;
+    read_obstacle(o, &spec);
+    if (spec.name.empty()) spec.name = default_prefix + std::to_string(out.size());
+    out.push_back(spec);
+  }
+  return out;
 }
 
 const char* task_name(Task t) {
@@ -339,12 +350,7 @@ Scenario parse_scenario(YAML::Node root, const std::string& path,
     read_occlusion(o, &spec);
     s.occlusion.push_back(spec);
   }
-  for (YamlFields o : f.list_of_maps("obstacles")) {
-    ObstacleSpec spec;
-    read_obstacle(o, &spec);
-    if (spec.name.empty()) spec.name = "obstacle" + std::to_string(s.obstacles.size());
-    s.obstacles.push_back(spec);
-  }
+  s.obstacles = read_obstacles(f, "obstacle");
   std::vector<double> ms;
   for (double h : s.metric_horizons_s) ms.push_back(h * 1000);
   f.numbers("metric_horizons_ms", &ms, 1, 10000);

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "motron/scenarios/scenario/scenario.h"
 #include "motron/config/yaml_fields.h"
+#include "motron/scenarios/scenario/scenario.h"
 
 namespace motron::scenarios {
 
@@ -15,10 +15,14 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario parse_scenario(YAML::Node root, const std::string& path,
                         const std::set<std::string>& overridden = {});
 
-// One entry of a scenario's `occlusion` and `obstacles` lists (also read by the augmentation
-// spec, augment.h, whose occlusion blocks share the scenario's field names).
+// One entry of a scenario's `occlusion` list (also read by the augmentation spec, augment.h,
+// whose occlusion blocks share the scenario's field names).
 void read_occlusion(YamlFields f, OcclusionSpec* o);
-void read_obstacle(YamlFields f, ObstacleSpec* o);
+// The `obstacles` list of `f` (absent: none), the one reader of scenario files and augmentation
+// specs. An obstacle without a name is named `default_prefix` + its list index: "obstacle" in a
+// scenario (body "obstacle/obstacle0", docs/scenarios.md), "listed" in an augmentation spec,
+// whose manifest tells the listed obstacles (listed0) from the drawn ones (b0s1o2) by name.
+std::vector<ObstacleSpec> read_obstacles(YamlFields& f, const std::string& default_prefix);
 
 // The folder of the project's committed robots (scenarios/robots).
 std::string robots_dir();

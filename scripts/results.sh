@@ -161,6 +161,7 @@ occluded_start=$(awk '$1 == "occluded_start:" {print $2}' "$OUT/sim_model_info.t
     echo "[figures/occluded_leg_std.svg](figures/occluded_leg_std.svg). The paper's rendered samples are not made."
     echo
     CONFIG="$BCFG" CKPT="$SIM_CKPT" bash scripts/occlusion_figure.sh "$OUT/occlusion_figure"
+    if [ -f docs/results_parts/occlusion_pictures.md ]; then echo; cat docs/results_parts/occlusion_pictures.md; fi
     echo
     echo "## The simulator model in the closed loop: occluded joints as the identity or as the last value seen"
     echo

@@ -1,15 +1,7 @@
-
-# The training run behind `motron-sim train` (data loading needs motron_sim); a library so that
-# the resume and smoke tests can call it.
-add_library(motron_cli_train train_run.cc)
-target_link_libraries(motron_cli_train PUBLIC motron_config motron_sim Threads::Threads)
-target_include_directories(motron_cli_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-
 # The motron-sim program: one verb per file, each registering its subcommand.
 add_executable(motron-sim
   main.cc
   verb_render.cc
-  eval_data.cc
   verb_evaluate.cc
   verb_forecast.cc
   replay_common.cc
@@ -29,7 +21,8 @@ add_executable(motron-sim
 target_link_libraries(motron-sim PRIVATE motron_sim motron_forecasting CLI11::CLI11)
 # Off-screen rendering for `motron-sim render` (OSMesa only; see render/CMakeLists.txt).
 target_link_libraries(motron-sim PRIVATE motron_render)
-target_link_libraries(motron-sim PRIVATE motron_cli_train)
+# The runs of train, evaluate, forecast, calibrate and model-info (sim/: motron_sim_runs).
+target_link_libraries(motron-sim PRIVATE motron_sim_runs)
 # Closed-loop scenarios (`motron-sim run`, `scenario-check`).
 target_link_libraries(motron-sim PRIVATE motron_scenarios)
 # ./build/motron-sim, where the README says it is.

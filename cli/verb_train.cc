@@ -4,7 +4,7 @@
 #include <csignal>
 #include <iostream>
 
-#include "train_run.h"
+#include "motron/sim/training_run.h"
 #include "verbs.h"
 
 namespace motron::cli {
@@ -22,7 +22,7 @@ extern "C" void on_stop_signal(int sig) {
 }  // namespace
 
 void add_train_verb(CLI::App& app) {
-  auto opt = std::make_shared<TrainRunOptions>();
+  auto opt = std::make_shared<sim::TrainRunOptions>();
   CLI::App* cmd = app.add_subcommand(
       "train",
       "Train a Motron model from a YAML configuration (sections model: and train:). Writes "
@@ -62,10 +62,10 @@ void add_train_verb(CLI::App& app) {
     g_stop.store(false);
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
-    TrainRunOptions o = *opt;
+    sim::TrainRunOptions o = *opt;
     o.log = &std::cout;
     o.stop = &g_stop;
-    const TrainRunResult r = run_training(o);
+    const sim::TrainRunResult r = sim::run_training(o);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     std::cout << (r.stopped ? "interrupted" : "done") << " at iteration " << r.end_iteration

@@ -19,3 +19,18 @@ add_library(motron_sim
 target_include_directories(motron_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_sim PUBLIC motron_forecasting mujoco::mujoco
   PRIVATE assimp::assimp tinyxml2::tinyxml2 ZLIB::ZLIB PkgConfig::LIBZIP)
+
+# The runs behind motron-sim's train, evaluate, forecast, calibrate, model-info and convert verbs
+# as library functions (the verbs only register their options), so that tests call them without
+# spawning the program. Above motron_sim: they load data with its importers.
+add_library(motron_sim_runs
+  src/training_run.cc
+  src/eval_data.cc
+  src/evaluation_run.cc
+  src/evaluation_tables.cc
+  src/forecast_run.cc
+  src/calibration_run.cc
+  src/model_info.cc
+  src/convert_run.cc
+)
+target_link_libraries(motron_sim_runs PUBLIC motron_sim motron_config Threads::Threads)

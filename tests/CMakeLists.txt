@@ -157,10 +157,10 @@ target_compile_definitions(test_render_cli PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SO
 add_dependencies(test_render_cli motron-sim)
 gtest_discover_tests(test_render_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
 
-# cli/: the training library (train_run) and the motron-sim program itself.
+# cli/: the training run (sim/training_run.h, motron_sim_runs) and the motron-sim program itself.
 motron_add_test(test_training_run
   SOURCES cli/test_train_run.cc cli/test_lr_schedule.cc
-  LIBS motron_cli_train)
+  LIBS motron_sim_runs)
 add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
 
 # Runs motron-sim export-model and model-info on checkpoints of both format versions.

@@ -10,7 +10,7 @@
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
 #include "motron/model/trainer.h"
-#include "train_run.h"
+#include "motron/sim/training_run.h"
 
 namespace motron {
 namespace {
@@ -49,7 +49,7 @@ TEST(LrSchedule, DecayHalvesEveryHalfLifeAfterItsStart) {
 
 }  // namespace
 
-namespace cli {
+namespace sim {
 namespace {
 
 const std::string kTiny = test::source_path("configs/tiny.yaml");
@@ -126,5 +126,5 @@ TEST(TrainInitFrom, ExcludesResume) {
 }
 
 }  // namespace
-}  // namespace cli
+}  // namespace sim
 }  // namespace motron

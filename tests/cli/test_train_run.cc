@@ -17,9 +17,9 @@
 #include "motron/model/model_setup.h"
 #include "motron/model/params.h"
 #include "motron/config/config_yaml.h"
-#include "train_run.h"
+#include "motron/sim/training_run.h"
 
-namespace motron::cli {
+namespace motron::sim {
 namespace {
 
 const std::string kTiny = test::source_path("configs/tiny.yaml");
@@ -311,4 +311,4 @@ TEST(ModelInfo, ProgramPrintsTheH36mCount) {
 }
 
 }  // namespace
-}  // namespace motron::cli
+}  // namespace motron::sim

@@ -25,7 +25,7 @@ add_dependencies(test_study_cli motron-sim)
 
 # `motron-sim augment` (docs/augmentation.md): spec parsing, transforms, line-of-sight masks,
 # byte-identical output per seed, the atomic folder, a short training run from the set.
-motron_add_test(test_augment SOURCES test_augment.cc LIBS motron_scenarios motron_cli_train)
+motron_add_test(test_augment SOURCES test_augment.cc LIBS motron_scenarios motron_sim_runs)
 target_include_directories(test_augment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # Random sensors that must see the person (max_occluded_fraction) and held-out clips (exclude).
 motron_add_test(test_augment_redraw SOURCES test_augment_redraw.cc LIBS motron_scenarios)
@@ -89,3 +89,8 @@ target_include_directories(test_augment_formats PRIVATE ${CMAKE_CURRENT_SOURCE_D
 # for byte with the layer's decisions, a replaced speed scale, the end on success.
 motron_add_test(test_scenario_session SOURCES test_scenario_session.cc LIBS motron_scenarios)
 target_include_directories(test_scenario_session PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Every committed configuration (configs/*.yaml: training configs and augment specs) loads, and
+# every scenario and study file of scenarios/examples/ passes the scenario check; the folders are
+# iterated, so a new file is covered.
+motron_add_test(test_committed_files SOURCES test_committed_files.cc LIBS motron_scenarios)

@@ -13,9 +13,9 @@
 #include "motron/error.h"
 #include "motron/scenarios/augment/augment.h"
 #include "motron/sim/mocap_import.h"
+#include "motron/sim/training_run.h"
 #include "motron/visibility_mask.h"
 #include "scenarios/scenario_test_util.h"
-#include "train_run.h"
 
 namespace motron::scenarios {
 namespace {
@@ -313,12 +313,12 @@ TEST(AugmentSet, TrainsFromAnAugmentedSet) {
                     "  checkpoint_every: 6\n  log_every: 3\n";
   cfg.replace(cfg.find("skeleton: from-data"), 19,
               "skeleton: " + test::source_path("assets/mocap/dataset-1_bow_normal_001.bvh.gz"));
-  cli::TrainRunOptions o;
+  sim::TrainRunOptions o;
   o.config_path = test::write_text(dir + "/train.yaml", cfg);
   o.out_dir = dir + "/run";
   std::ostringstream log;
   o.log = &log;
-  const cli::TrainRunResult r = cli::run_training(o);
+  const sim::TrainRunResult r = sim::run_training(o);
   ASSERT_EQ(r.losses.size(), 6u);
   for (double l : r.losses) EXPECT_TRUE(std::isfinite(l));
   EXPECT_EQ(r.val_losses.size(), 2u);

@@ -93,20 +93,11 @@ void check_frame_count(const std::string& text, const std::string& path) {
                      "BVH 'Frames:' must be a frame count the file holds, not '" + word + "'");
 }
 
-}  // namespace
+// ---------------------------------------------------------------- stages of import_bvh_text
 
-Clip import_bvh_text(const std::string& text, const std::string& path) {
-  check_frame_count(text, path);
-  Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
-  const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "bvh");
-  if (!scene)
-    throw file_error(path, 0, "BVH parse error: " + assimp_message(importer.GetErrorString()));
-  if (!scene->mRootNode || scene->mNumAnimations != 1)
-    throw file_error(path, 0, "BVH has no hierarchy or no motion");
-  const aiAnimation* anim = scene->mAnimations[0];
-
-  // Flatten the node tree in pre-order (parents before children).
+// assimp's node tree flattened in pre-order (parents before children), each node with its
+// animation channel.
+std::vector<BvhNode> flatten_nodes(const aiScene* scene, const aiAnimation* anim) {
   std::vector<BvhNode> nodes;
   std::function<void(const aiNode*, int)> visit = [&](const aiNode* n, int parent) {
     BvhNode b;
@@ -120,7 +111,12 @@ Clip import_bvh_text(const std::string& text, const std::string& path) {
     for (unsigned c = 0; c < n->mNumChildren; ++c) visit(n->mChildren[c], self);
   };
   visit(scene->mRootNode, -1);
+  return nodes;
+}
 
+// The number of frames: every animated joint must have one rotation key per frame and one
+// position key per frame or a single constant one.
+int count_frames(const std::vector<BvhNode>& nodes, const std::string& path) {
   int frames = -1;
   for (const BvhNode& n : nodes) {
     if (!n.anim) continue;
@@ -133,102 +129,122 @@ Clip import_bvh_text(const std::string& text, const std::string& path) {
                            "' has an inconsistent number of keys");
   }
   if (frames <= 0) throw file_error(path, 0, "BVH has no motion frames");
+  return frames;
+}
 
-  // The clip root: descend from the BVH root through joints with a single child joint (such as
-  // Bandai's joint_Root above Hips) to the first joint where the body branches. The joints above
-  // it are folded into the root's world transform. A chain that never branches keeps its root.
+// The clip root and the joints above it, whose transforms fold into the root's.
+struct ClipRoot {
+  int root = 0;
+  std::vector<int> above;  // from the BVH root down, the clip root excluded
+};
+
+// Descend from the BVH root through joints with a single child joint (such as Bandai's
+// joint_Root above Hips) to the first joint where the body branches. A chain that never
+// branches keeps its root: there is no body to find.
+ClipRoot find_clip_root(const std::vector<BvhNode>& nodes) {
   auto joint_children = [&](int i) {
     std::vector<int> out;
     for (int c : nodes[i].children)
       if (!is_end_site(nodes[c])) out.push_back(c);
     return out;
   };
-  int root = 0;
-  std::vector<int> above_root;
+  ClipRoot r;
   for (int i = 0;;) {
     const std::vector<int> jc = joint_children(i);
     if (jc.size() != 1) {
-      root = i;
+      r.root = i;
       break;
     }
-    above_root.push_back(i);
+    r.above.push_back(i);
     i = jc[0];
     if (joint_children(i).empty()) {  // unbranched chain
-      root = 0;
-      above_root.clear();
+      r.root = 0;
+      r.above.clear();
       break;
     }
   }
+  return r;
+}
 
-  // Select the clip's joints: the root's subtree, minus end sites with zero offset.
-  std::vector<int> selected;  // node index per clip joint
-  std::vector<int> clip_index(nodes.size(), -1);
+// The clip's joints: the root's subtree in pre-order, minus end sites with zero offset (they
+// add no bone).
+struct JointSelection {
+  std::vector<int> selected;    // node index per clip joint
+  std::vector<int> clip_index;  // clip joint per node, -1 if not selected
+};
+
+JointSelection select_joints(const std::vector<BvhNode>& nodes, int root) {
+  JointSelection s;
+  s.clip_index.assign(nodes.size(), -1);
   std::function<void(int)> select = [&](int i) {
     const BvhNode& n = nodes[i];
     if (is_end_site(n)) {
       const aiMatrix4x4& m = n.node->mTransformation;
       if (Vec3d(m.a4, m.b4, m.c4).norm() == 0.0) return;
     }
-    clip_index[i] = static_cast<int>(selected.size());
-    selected.push_back(i);
+    s.clip_index[i] = static_cast<int>(s.selected.size());
+    s.selected.push_back(i);
     for (int c : n.children) select(c);
   };
   select(root);
+  return s;
+}
 
-  constexpr double kCm = 0.01;
-  Clip clip;
-  clip.source = path;
-  const double tps = anim->mTicksPerSecond;
-  if (!(tps > 0) || !std::isfinite(tps))
-    throw file_error(path, 0, "BVH frame time must be positive");
-  // "Frame Time: 0.0333333" is 30 Hz written with 6 digits; snap to the integer rate.
-  clip.fps = std::abs(tps - std::round(tps)) < 1e-3 * tps ? std::round(tps) : tps;
+constexpr double kCm = 0.01;
+
+// A non-root joint's bone offset in metres: its (constant) position channels averaged over the
+// clip, or its OFFSET without them.
+Vec3d bone_offset(const BvhNode& n, int frames, const std::string& name, const std::string& path) {
+  Vec3d lo = Vec3d::Constant(1e300), hi = Vec3d::Constant(-1e300), sum = Vec3d::Zero();
+  Quatd r;
+  Vec3d p;
+  for (int f = 0; f < frames; ++f) {
+    local_transform(n, f, &r, &p);
+    if (!p.allFinite())
+      throw file_error(
+          path, 0,
+          "BVH joint '" + name + "': non-finite position channel at frame " + std::to_string(f));
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    sum += p;
+  }
+  const double spread = (hi - lo).maxCoeff();
+  if (!(spread <= kMaxOffsetVariationCm))
+    throw file_error(path, 0,
+                     "BVH joint '" + name + "': position channels vary by " +
+                         std::to_string(spread) +
+                         " cm over the clip; only a constant bone offset is supported");
+  return sum / frames * kCm;
+}
+
+// The skeleton of the selected joints; Bandai files are recognised by their joint_Root.
+void build_skeleton(const std::vector<BvhNode>& nodes, const JointSelection& sel, int frames,
+                    const std::string& path, Skeleton& sk) {
   const std::string root_name = nodes[0].node->mName.C_Str();
-  clip.skeleton.name = root_name == "joint_Root" ? "bandai" : "bvh";
-  Skeleton& sk = clip.skeleton;
-  const int J = static_cast<int>(selected.size());
+  sk.name = root_name == "joint_Root" ? "bandai" : "bvh";
+  const int J = static_cast<int>(sel.selected.size());
   for (int k = 0; k < J; ++k) {
-    const BvhNode& n = nodes[selected[k]];
+    const BvhNode& n = nodes[sel.selected[k]];
     sk.joints.push_back(n.node->mName.C_Str());
-    sk.parents.push_back(k == 0 ? -1 : clip_index[n.parent]);
+    sk.parents.push_back(k == 0 ? -1 : sel.clip_index[n.parent]);
     sk.is_static.push_back(n.anim == nullptr);
-    Vec3d offset = Vec3d::Zero();
-    if (k > 0) {
-      // Offset = the joint's (constant) position channels, or its OFFSET without them.
-      Vec3d lo = Vec3d::Constant(1e300), hi = Vec3d::Constant(-1e300), sum = Vec3d::Zero();
-      Quatd r;
-      Vec3d p;
-      for (int f = 0; f < frames; ++f) {
-        local_transform(n, f, &r, &p);
-        if (!p.allFinite())
-          throw file_error(path, 0,
-                           "BVH joint '" + sk.joints.back() +
-                               "': non-finite position channel at frame " + std::to_string(f));
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-        sum += p;
-      }
-      const double spread = (hi - lo).maxCoeff();
-      if (!(spread <= kMaxOffsetVariationCm))
-        throw file_error(path, 0,
-                         "BVH joint '" + sk.joints.back() + "': position channels vary by " +
-                             std::to_string(spread) +
-                             " cm over the clip; only a constant bone offset is supported");
-      offset = sum / frames * kCm;
-    }
-    sk.offsets.push_back(offset);
+    sk.offsets.push_back(k > 0 ? bone_offset(n, frames, sk.joints.back(), path) : Vec3d::Zero());
   }
   sk.infer_mirror_from_names();
+}
 
-  clip.resize(frames);
+// Per frame: the root's world transform in the BVH frame (every joint above the root, then the
+// root itself), converted to Z-up metres, and every other joint's local rotation.
+void fill_motion(const std::vector<BvhNode>& nodes, const ClipRoot& cr, const JointSelection& sel,
+                 Clip& clip) {
   const Mat3d A = y_up_to_z_up();
   const Quatd qA = quat_from_matrix(A);
-  for (int f = 0; f < frames; ++f) {
-    // Root world transform in the BVH frame: every joint above the root, then the root itself.
+  const int J = static_cast<int>(sel.selected.size());
+  for (int f = 0; f < clip.num_frames(); ++f) {
     Quatd wr = quat_identity<double>();
     Vec3d wp = Vec3d::Zero();
-    std::vector<int> chain = above_root;
-    chain.push_back(root);
+    std::vector<int> chain = cr.above;
+    chain.push_back(cr.root);
     for (int i : chain) {
       Quatd r;
       Vec3d p;
@@ -241,10 +257,44 @@ Clip import_bvh_text(const std::string& text, const std::string& path) {
     for (int k = 1; k < J; ++k) {
       Quatd r;
       Vec3d p;
-      local_transform(nodes[selected[k]], f, &r, &p);
+      local_transform(nodes[sel.selected[k]], f, &r, &p);
       clip.rotation(f, k) = r;
     }
   }
+}
+
+// "Frame Time: 0.0333333" is 30 Hz written with 6 digits; snap to the integer rate.
+double frame_rate(const aiAnimation* anim, const std::string& path) {
+  const double tps = anim->mTicksPerSecond;
+  if (!(tps > 0) || !std::isfinite(tps))
+    throw file_error(path, 0, "BVH frame time must be positive");
+  return std::abs(tps - std::round(tps)) < 1e-3 * tps ? std::round(tps) : tps;
+}
+
+}  // namespace
+
+Clip import_bvh_text(const std::string& text, const std::string& path) {
+  check_frame_count(text, path);
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
+  const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "bvh");
+  if (!scene)
+    throw file_error(path, 0, "BVH parse error: " + assimp_message(importer.GetErrorString()));
+  if (!scene->mRootNode || scene->mNumAnimations != 1)
+    throw file_error(path, 0, "BVH has no hierarchy or no motion");
+  const aiAnimation* anim = scene->mAnimations[0];
+
+  const std::vector<BvhNode> nodes = flatten_nodes(scene, anim);
+  const int frames = count_frames(nodes, path);
+  const ClipRoot root = find_clip_root(nodes);
+  const JointSelection sel = select_joints(nodes, root.root);
+
+  Clip clip;
+  clip.source = path;
+  clip.fps = frame_rate(anim, path);
+  build_skeleton(nodes, sel, frames, path, clip.skeleton);
+  clip.resize(frames);
+  fill_motion(nodes, root, sel, clip);
   clip.enforce_sign_continuity();
   clip.validate();  // its messages start with clip.source, the path
   return clip;

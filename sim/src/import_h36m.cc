@@ -109,24 +109,11 @@ Quatd rotation_between(const Vec3d& a, const Vec3d& b) {
   return quat_axis_angle<double>(axis / s, std::atan2(s, c));
 }
 
-}  // namespace
+// ---------------------------------------------------------------- stages of import_h36m_text
 
-const char* to_string(H36mLevelling::Method m) {
-  switch (m) {
-    case H36mLevelling::Method::kFootPlane:
-      return "foot-plane";
-    case H36mLevelling::Method::kRootPath:
-      return "root-path";
-    case H36mLevelling::Method::kToePoints:
-      return "toe-points";
-    case H36mLevelling::Method::kBodyUp:
-      return "body-up";
-  }
-  return "?";
-}
-
-Clip import_h36m_text(const std::string& text, const std::string& path, H36mLevelling* levelling) {
-  // 1. Parse.
+// 1. Every data line's 99 values, frame after frame. Blank lines may lead or trail, not
+// interrupt: a gap would silently join two takes.
+std::vector<double> parse_values(const std::string& text, const std::string& path) {
   std::vector<double> values;
   values.reserve(text.size() / 9);
   double row[kValuesPerLine];
@@ -145,20 +132,16 @@ Clip import_h36m_text(const std::string& text, const std::string& path, H36mLeve
     }
     pos = nl + 1;
   }
-  const int frames = static_cast<int>(values.size() / kValuesPerLine);
-  if (frames == 0) throw file_error(path, 0, "no data lines");
+  return values;
+}
 
-  Clip clip;
-  clip.skeleton = h36m_skeleton();
-  clip.fps = kH36mFps;
-  clip.source = path;
-  clip.resize(frames);
+// 2. Integrate the root increments (spec 9), in the source frame, metres; the other joints'
+// exponential maps become their local rotations.
+void integrate_root(const std::vector<double>& values, Clip& clip) {
   const int J = clip.num_joints();  // 32
-
-  // 2. Integrate the root increments (spec 9), in the source frame, metres.
   Quatd Q = quat_identity<double>();
   Vec3d T = Vec3d::Zero();
-  for (int f = 0; f < frames; ++f) {
+  for (int f = 0; f < clip.num_frames(); ++f) {
     const double* v = &values[size_t(f) * kValuesPerLine];
     if (f > 0) {
       T += quat_rotate<double>(Q, Vec3d(Vec3d(v[0], v[1], v[2]) * kMm));
@@ -171,72 +154,95 @@ Clip import_h36m_text(const std::string& text, const std::string& path, H36mLeve
       clip.rotation(f, j) = quat_exp<double>(-Vec3d(r[0], r[1], r[2]));
     }
   }
+}
 
-  // 3. Level: find the floor normal in the source frame.
-  std::vector<std::vector<Vec3d>> pos_src(frames);
-  for (int f = 0; f < frames; ++f) pos_src[f] = clip_frame_positions(clip, f);
-  H36mLevelling info;
+using FramePositions = std::vector<std::vector<Vec3d>>;  // [frame][joint], source frame
+
+// 3a. The plane through each frame's lowest foot point. Which point is lowest depends on the
+// normal, so the fit is repeated three times, starting from the source's +y.
+PlaneFit fit_foot_plane(const FramePositions& pos_src) {
+  const int frames = static_cast<int>(pos_src.size());
   Vec3d up = Vec3d::UnitY();
-  {
-    PlaneFit fit;
-    std::vector<Vec3d> lowest(frames);
-    for (int iter = 0; iter < 3; ++iter) {  // the lowest point depends on the normal
-      for (int f = 0; f < frames; ++f) {
-        int best = kFootJoints[0];
-        for (int j : kFootJoints)
-          if (pos_src[f][j].dot(up) < pos_src[f][best].dot(up)) best = j;
-        lowest[f] = pos_src[f][best];
-      }
-      fit = fit_plane(lowest, kMinSpreadFoot);
-      if (!fit.ok) break;
-      up = fit.normal;
+  PlaneFit fit;
+  std::vector<Vec3d> lowest(frames);
+  for (int iter = 0; iter < 3; ++iter) {
+    for (int f = 0; f < frames; ++f) {
+      int best = kFootJoints[0];
+      for (int j : kFootJoints)
+        if (pos_src[f][j].dot(up) < pos_src[f][best].dot(up)) best = j;
+      lowest[f] = pos_src[f][best];
     }
-    if (fit.ok) {
-      info.method = H36mLevelling::Method::kFootPlane;
-    } else {
-      std::vector<Vec3d> path_pts(clip.root_translation.begin(), clip.root_translation.end());
-      fit = fit_plane(path_pts, kMinSpreadFoot);
-      if (fit.ok) {
-        info.method = H36mLevelling::Method::kRootPath;
-      } else {
-        // Near-static clip. The body's mean up direction (hips to neck) is a robust but
-        // approximate prior; the plane of all toe points refines it when that plane is flat,
-        // well spread and agrees with the prior.
-        Vec3d body_up = Vec3d::Zero();
-        for (int f = 0; f < frames; ++f) body_up += pos_src[f][13] - pos_src[f][0];
-        body_up.normalize();
-        std::vector<Vec3d> toes;
-        for (int f = 0; f < frames; ++f)
-          for (int j : kToeJoints) toes.push_back(pos_src[f][j]);
-        fit = fit_plane(toes, kMinSpreadToes);
-        if (fit.ok && fit.rms < kMaxToeRms &&
-            std::acos(std::min(1.0, fit.normal.dot(body_up))) < kMaxToeVsBodyDeg * M_PI / 180) {
-          info.method = H36mLevelling::Method::kToePoints;
-        } else {
-          info.method = H36mLevelling::Method::kBodyUp;
-          fit.ok = body_up.allFinite();
-          fit.normal = fit.ok ? body_up : Vec3d::UnitY();
-          fit.rms = 0;
-        }
-      }
-    }
-    up = fit.ok ? fit.normal : Vec3d::UnitY();
-    info.floor_normal = up;
-    info.fit_rms = fit.ok ? fit.rms : 0.0;
-    info.tilt_deg = std::acos(std::min(1.0, up.y())) * 180.0 / M_PI;
+    fit = fit_plane(lowest, kMinSpreadFoot);
+    if (!fit.ok) break;
+    up = fit.normal;
   }
+  return fit;
+}
 
-  // 4. One constant rotation L: source -> Z-up world with the floor normal onto +z.
+// 3b. Near-static clip. The body's mean up direction (hips to neck) is a robust but approximate
+// prior; the plane of all toe points refines it when that plane is flat, well spread and agrees
+// with the prior.
+PlaneFit fit_near_static(const FramePositions& pos_src, H36mLevelling& info) {
+  const int frames = static_cast<int>(pos_src.size());
+  Vec3d body_up = Vec3d::Zero();
+  for (int f = 0; f < frames; ++f) body_up += pos_src[f][13] - pos_src[f][0];
+  body_up.normalize();
+  std::vector<Vec3d> toes;
+  for (int f = 0; f < frames; ++f)
+    for (int j : kToeJoints) toes.push_back(pos_src[f][j]);
+  PlaneFit fit = fit_plane(toes, kMinSpreadToes);
+  if (fit.ok && fit.rms < kMaxToeRms &&
+      std::acos(std::min(1.0, fit.normal.dot(body_up))) < kMaxToeVsBodyDeg * M_PI / 180) {
+    info.method = H36mLevelling::Method::kToePoints;
+  } else {
+    info.method = H36mLevelling::Method::kBodyUp;
+    fit.ok = body_up.allFinite();
+    fit.normal = fit.ok ? body_up : Vec3d::UnitY();
+    fit.rms = 0;
+  }
+  return fit;
+}
+
+// 3. The floor normal in the source frame, from the most reliable evidence the clip has: the
+// feet's plane, else the plane of the root's path (a walking subject), else 3b
+// (docs/mocap_import.md).
+H36mLevelling find_floor(const Clip& clip, const FramePositions& pos_src) {
+  H36mLevelling info;
+  PlaneFit fit = fit_foot_plane(pos_src);
+  if (fit.ok) {
+    info.method = H36mLevelling::Method::kFootPlane;
+  } else {
+    std::vector<Vec3d> path_pts(clip.root_translation.begin(), clip.root_translation.end());
+    fit = fit_plane(path_pts, kMinSpreadFoot);
+    if (fit.ok)
+      info.method = H36mLevelling::Method::kRootPath;
+    else
+      fit = fit_near_static(pos_src, info);
+  }
+  const Vec3d up = fit.ok ? fit.normal : Vec3d::UnitY();
+  info.floor_normal = up;
+  info.fit_rms = fit.ok ? fit.rms : 0.0;
+  info.tilt_deg = std::acos(std::min(1.0, up.y())) * 180.0 / M_PI;
+  return info;
+}
+
+// 4. One constant rotation L: source -> Z-up world with the floor normal onto +z. Returns L.
+Mat3d level(const Vec3d& up, Clip& clip) {
   const Mat3d A = y_up_to_z_up();
   const Quatd qL = quat_normalized<double>(
       quat_mul(rotation_between(A * up, Vec3d::UnitZ()), quat_from_matrix(A)));
   const Mat3d L = quat_to_matrix(qL);
-  for (int f = 0; f < frames; ++f) {
+  for (int f = 0; f < clip.num_frames(); ++f) {
     clip.root_translation[f] = L * clip.root_translation[f];
     clip.rotation(f, 0) = quat_normalized<double>(quat_mul(qL, clip.rotation(f, 0)));
   }
+  return L;
+}
 
-  // 5. Floor at z = 0: the median height of the lowest foot point.
+// 5. The floor's height after L: the median over frames of the lowest foot point's height, so
+// that a few frames with both feet off the floor do not move it.
+double floor_height(const FramePositions& pos_src, const Mat3d& L) {
+  const int frames = static_cast<int>(pos_src.size());
   std::vector<double> lows(frames);
   for (int f = 0; f < frames; ++f) {
     double low = 1e300;
@@ -244,7 +250,42 @@ Clip import_h36m_text(const std::string& text, const std::string& path, H36mLeve
     lows[f] = low;
   }
   std::nth_element(lows.begin(), lows.begin() + frames / 2, lows.end());
-  const double floor_z = lows[frames / 2];
+  return lows[frames / 2];
+}
+
+}  // namespace
+
+const char* to_string(H36mLevelling::Method m) {
+  switch (m) {
+    case H36mLevelling::Method::kFootPlane:
+      return "foot-plane";
+    case H36mLevelling::Method::kRootPath:
+      return "root-path";
+    case H36mLevelling::Method::kToePoints:
+      return "toe-points";
+    case H36mLevelling::Method::kBodyUp:
+      return "body-up";
+  }
+  return "?";
+}
+
+Clip import_h36m_text(const std::string& text, const std::string& path, H36mLevelling* levelling) {
+  const std::vector<double> values = parse_values(text, path);
+  const int frames = static_cast<int>(values.size() / kValuesPerLine);
+  if (frames == 0) throw file_error(path, 0, "no data lines");
+
+  Clip clip;
+  clip.skeleton = h36m_skeleton();
+  clip.fps = kH36mFps;
+  clip.source = path;
+  clip.resize(frames);
+  integrate_root(values, clip);
+
+  FramePositions pos_src(frames);
+  for (int f = 0; f < frames; ++f) pos_src[f] = clip_frame_positions(clip, f);
+  const H36mLevelling info = find_floor(clip, pos_src);
+  const Mat3d L = level(info.floor_normal, clip);
+  const double floor_z = floor_height(pos_src, L);
   for (Vec3d& t : clip.root_translation) t.z() -= floor_z;
 
   clip.enforce_sign_continuity();

@@ -237,5 +237,81 @@ TEST(ImportBvh, TranslatingJointRootIsFoldedIntoTheRoot) {
             1e-4);
 }
 
+// ---------------------------------------------------------------- the importer's stages, on
+// small hand-written files: which joint becomes the clip root, which joints are kept, the bone
+// offsets, the frame rate.
+
+// A body under a translating top joint (as Bandai's joint_Root above Hips): Top -> Hips, which
+// branches into Leg_L (end site 40 cm down) and Leg_R (end site of zero offset).
+std::string branching_bvh(const std::string& frame_time) {
+  return "HIERARCHY\n"
+         "ROOT Top\n{\n  OFFSET 0 0 0\n"
+         "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+         "  JOINT Hips\n  {\n    OFFSET 0 90 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "    JOINT Leg_L\n    {\n      OFFSET 10 0 0\n"
+         "      CHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "      End Site\n      {\n        OFFSET 0 -40 0\n      }\n    }\n"
+         "    JOINT Leg_R\n    {\n      OFFSET -10 0 0\n"
+         "      CHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "      End Site\n      {\n        OFFSET 0 0 0\n      }\n    }\n  }\n}\n"
+         "MOTION\nFrames: 2\nFrame Time: " +
+         frame_time +
+         "\n"
+         "1 2 3 0 0 0 0 0 0 10 0 0 0 0 0\n"
+         "5 2 3 0 0 0 0 0 0 20 0 0 0 0 0\n";
+}
+
+TEST(ImportBvh, SingleChildTopJointFoldsIntoTheBranchingRoot) {
+  const Clip c = import_bvh_text(branching_bvh("0.0333333"), "mem.bvh");
+  // Top is folded into the root; the zero-offset end site adds no joint, the other one does.
+  EXPECT_EQ(c.skeleton.joints,
+            (std::vector<std::string>{"Hips", "Leg_L", "EndSite_Leg_L", "Leg_R"}));
+  EXPECT_EQ(c.skeleton.parents, (std::vector<int>{-1, 0, 1, 0}));
+  EXPECT_EQ(c.skeleton.is_static, (std::vector<bool>{false, false, true, false}));
+  EXPECT_EQ(c.skeleton.name, "bvh");
+  // Offsets in metres in the parent's (BVH) frame; the root's is unused.
+  EXPECT_LT((c.skeleton.offsets[1] - Vec3d(0.1, 0, 0)).norm(), 1e-7);
+  EXPECT_LT((c.skeleton.offsets[2] - Vec3d(0, -0.4, 0)).norm(), 1e-7);
+  EXPECT_LT((c.skeleton.offsets[3] - Vec3d(-0.1, 0, 0)).norm(), 1e-7);
+  // The root's world position: Top's position channels plus Hips' offset, Z-up metres.
+  ASSERT_EQ(c.num_frames(), 2);
+  const Mat3d A = y_up_to_z_up();
+  EXPECT_LT((c.root_translation[0] - A * Vec3d(0.01, 0.92, 0.03)).norm(), 1e-7);
+  EXPECT_LT((c.root_translation[1] - A * Vec3d(0.05, 0.92, 0.03)).norm(), 1e-7);
+  // Leg_L's Zrotation of 10 then 20 degrees.
+  EXPECT_NEAR(std::abs(c.rotation(0, 1).dot(quat_axis_angle<double>(Vec3d::UnitZ(), M_PI / 18))),
+              1.0, 1e-6);
+  EXPECT_NEAR(std::abs(c.rotation(1, 1).dot(quat_axis_angle<double>(Vec3d::UnitZ(), M_PI / 9))),
+              1.0, 1e-6);
+  EXPECT_EQ(c.fps, 30.0);  // 0.0333333 s snapped to the integer rate
+}
+
+TEST(ImportBvh, UnbranchedChainKeepsItsRoot) {
+  const std::string text =
+      "HIERARCHY\nROOT A\n{\n  OFFSET 0 0 0\n"
+      "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "  JOINT B\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "    JOINT C\n    {\n      OFFSET 0 10 0\n      CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "      End Site\n      {\n        OFFSET 0 5 0\n      }\n    }\n  }\n}\n"
+      "MOTION\nFrames: 1\nFrame Time: 0.13\n0 0 0 0 0 0 0 0 0 0 0 0\n";
+  const Clip c = import_bvh_text(text, "chain.bvh");
+  EXPECT_EQ(c.skeleton.joints, (std::vector<std::string>{"A", "B", "C", "EndSite_C"}));
+  EXPECT_EQ(c.skeleton.parents, (std::vector<int>{-1, 0, 1, 2}));
+  EXPECT_NEAR(c.fps, 1 / 0.13, 1e-4);  // not near an integer rate: kept
+}
+
+TEST(ImportBvh, NonPositiveFrameTimeNamesTheFile) {
+  for (const std::string t : {"0", "-0.1"}) {
+    try {
+      import_bvh_text(branching_bvh(t), "mem.bvh");
+      ADD_FAILURE() << "Frame Time: " << t << " imported";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("mem.bvh"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("frame time must be positive"), std::string::npos) << msg;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace motron::sim

@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "../test_util.h"
+#include "motron/error.h"
 #include "motron/kinematics.h"
 #include "motron/sim/file_reader.h"
 #include "motron/sim/mocap_import.h"
@@ -142,6 +145,62 @@ TEST(ImportH36m, NearStaticClipIsLevelledSensibly) {
   }
   std::sort(low.begin(), low.end());
   EXPECT_NEAR(low[low.size() / 2], 0.0, 0.03);
+}
+
+// ---------------------------------------------------------------- the line parser, on text
+
+// One line of 99 values: zero root increments, then `value` for every joint triplet.
+std::string values_line(double value, int count = 99, const std::string& sep = ",") {
+  std::string s;
+  for (int i = 0; i < count; ++i) s += (i ? sep : "") + std::to_string(i < 6 ? 0.0 : value);
+  return s;
+}
+
+std::string h36m_text_error(const std::string& text) {
+  try {
+    import_h36m_text(text, "mem.txt");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool same_clip(const Clip& a, const Clip& b) {
+  if (a.num_frames() != b.num_frames() || a.rotations.size() != b.rotations.size()) return false;
+  for (size_t i = 0; i < a.rotations.size(); ++i)
+    if (a.rotations[i] != b.rotations[i]) return false;
+  for (int f = 0; f < a.num_frames(); ++f)
+    if (a.root_translation[f] != b.root_translation[f]) return false;
+  return true;
+}
+
+TEST(ImportH36m, LineParserToleratesCrlfSpacesAndOuterBlankLines) {
+  const std::string plain = values_line(0.1) + "\n" + values_line(0.2) + "\n";
+  const Clip ref = import_h36m_text(plain, "plain.txt");
+  EXPECT_EQ(ref.num_frames(), 2);
+  const std::string crlf = values_line(0.1) + "\r\n" + values_line(0.2) + "\r\n";
+  const std::string spaced =
+      values_line(0.1, 99, " , ") + " \n" + values_line(0.2, 99, "\t,") + "\n";
+  const std::string blank_ends = "\n \r\n" + plain + "\n\n";
+  for (const std::string& text : {crlf, spaced, blank_ends})
+    EXPECT_TRUE(same_clip(import_h36m_text(text, "other.txt"), ref)) << text.substr(0, 40);
+}
+
+TEST(ImportH36m, LineParserNamesFileLineAndValue) {
+  const std::string ok = values_line(0.1) + "\n";
+  std::string e = h36m_text_error(ok + values_line(0.1, 100) + "\n");
+  EXPECT_NE(e.find("mem.txt:2: expected 99 comma-separated numbers, found more"), std::string::npos)
+      << e;
+  std::string empty_value = values_line(0.1);
+  const std::string token = std::to_string(0.1);
+  empty_value.replace(empty_value.find("," + token) + 1, token.size(), "");
+  e = h36m_text_error(ok + ok + empty_value + "\n");
+  EXPECT_NE(e.find("mem.txt:3: value 7 is not a number: ''"), std::string::npos) << e;
+  e = h36m_text_error(ok + ok + "\n" + ok);
+  EXPECT_NE(e.find("mem.txt:3: blank line inside the data"), std::string::npos) << e;
+  e = h36m_text_error("\n \n");
+  EXPECT_NE(e.find("mem.txt"), std::string::npos) << e;
+  EXPECT_NE(e.find("no data lines"), std::string::npos) << e;
 }
 
 }  // namespace

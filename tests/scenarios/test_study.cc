@@ -375,5 +375,50 @@ TEST(StudyReport, Base64) {
   EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
 }
 
+// A share of runs (task success) gets the 95 % Wilson score interval, hand-computed with
+// z = 1.959964: it stays inside [0, 1] where the t-interval does not.
+TEST(StudyReport, WilsonIntervalOfASuccessRate) {
+  const Cell none = wilson_interval(0, 10);
+  EXPECT_EQ(none.n, 10);
+  EXPECT_EQ(none.mean, 0.0);
+  EXPECT_EQ(none.lo, 0.0);
+  EXPECT_NEAR(none.hi, 0.2775, 5e-5);
+  const Cell half = wilson_interval(5, 10);
+  EXPECT_EQ(half.mean, 0.5);
+  EXPECT_NEAR(half.lo, 0.2366, 5e-5);
+  EXPECT_NEAR(half.hi, 0.7634, 5e-5);
+  const Cell all = wilson_interval(10, 10);
+  EXPECT_NEAR(all.lo, 0.7225, 5e-5);
+  EXPECT_EQ(all.hi, 1.0);
+  EXPECT_NEAR(wilson_interval(1, 3).lo, 0.0615, 5e-5);  // 1 of 3: [0.0615, 0.7923]
+  EXPECT_NEAR(wilson_interval(1, 3).hi, 0.7923, 5e-5);
+  EXPECT_TRUE(std::isnan(wilson_interval(0, 0).mean));
+
+  // From the runs' 0/1 values (non-finite ones left out, as in summarize); the t-interval of the
+  // same values reaches above 1.
+  const Cell s = summarize_proportion({1, 1, 1, 1, 0, NAN});
+  EXPECT_EQ(s.n, 5);
+  EXPECT_DOUBLE_EQ(s.mean, 0.8);
+  EXPECT_NEAR(s.lo, 0.3755, 5e-5);
+  EXPECT_NEAR(s.hi, 0.9638, 5e-5);
+  EXPECT_GT(summarize({1, 1, 1, 1, 0}).hi, 1.0);
+  const Cell ones = summarize_proportion({1, 1, 1});
+  EXPECT_EQ(ones.hi, 1.0);
+  EXPECT_NEAR(ones.lo, 0.4385, 5e-5);
+}
+
+// The plot table names the interval it shows.
+TEST(StudyReport, ShareTablesNameTheWilsonInterval) {
+  PlotSpec p;
+  p.bars = true;
+  Series s;
+  s.label = "all runs";
+  s.points.push_back({0, "Motron", summarize_proportion({1, 0, 1})});
+  p.series.push_back(s);
+  EXPECT_EQ(plot_table_html(p).find("Wilson"), std::string::npos);
+  p.proportion = true;
+  EXPECT_NE(plot_table_html(p).find("95 % Wilson interval"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace motron::scenarios::report

@@ -152,7 +152,8 @@ class Grouping {
     pts[p].values.push_back(v);
   }
 
-  std::vector<Series> series(bool sort_x) const {
+  // `proportion`: the values are 0/1 per run, each point a share with Wilson's interval.
+  std::vector<Series> series(bool sort_x, bool proportion = false) const {
     std::vector<Series> out;
     for (size_t k = 0; k < series_.size(); ++k) {
       const auto& [key, pts] = series_[k];
@@ -165,7 +166,7 @@ class Grouping {
         Point pt;
         pt.x = p.x;
         pt.xlabel = p.xlabel;
-        pt.cell = summarize(p.values);
+        pt.cell = proportion ? summarize_proportion(p.values) : summarize(p.values);
         any = any || pt.cell.n > 0;
         s.points.push_back(pt);
       }
@@ -256,6 +257,11 @@ PlotSpec uncertainty_plot(const Study& st, const std::vector<Row>& rows,
   return p;
 }
 
+// The run metrics that are 0 or 1 per run, whose cells are shares of runs (Wilson intervals).
+bool per_run_share(const std::string& metric) {
+  return metric == "task_success";
+}
+
 // One bar group per cell (forecaster under the forecast rule, or the rule), one bar per
 // occlusion level: the cells are what a reader compares, the levels what degrades them.
 PlotSpec safety_plot(const Study& st, const std::vector<Row>& rows,
@@ -275,7 +281,8 @@ PlotSpec safety_plot(const Study& st, const std::vector<Row>& rows,
   p.ylabel = metric_words(metric);
   p.series_title = st.report.occlusion.empty() ? "runs" : "occlusion level";
   p.bars = true;
-  p.series = g.series(false);
+  p.proportion = per_run_share(metric);
+  p.series = g.series(false, p.proportion);
   return p;
 }
 
@@ -538,7 +545,9 @@ std::string figure_html(const PlotSpec& p, const std::string& svg_b64) {
     return h.str();
   }
   h << "<img alt=\"" << html_escape(p.name) << "\" src=\"data:image/svg+xml;base64," << svg_b64
-    << "\">\n<details><summary>table (mean and 95% t-interval over the runs of each cell; files "
+    << "\">\n<details><summary>table ("
+    << (p.proportion ? "share and 95 % Wilson interval" : "mean and 95% t-interval")
+    << " over the runs of each cell; files "
     << "report/" << html_escape(p.name) << ".svg, .csv)</summary>\n"
     << plot_table_html(p) << "</details>\n";
   return h.str();
@@ -794,7 +803,8 @@ std::string write_report(const ReportOptions& o) {
        << html_escape(st.report.occlusion)
        << "</code>). Every point is the mean over the runs of its cell (seeds and the swept "
           "fields not shown in the figure); error bars and table intervals are 95% Student-t "
-          "intervals. Data: <a href=\"results.csv\">results.csv</a>, <a "
+          "intervals, except for shares of runs (task success), whose are 95 % Wilson score "
+          "intervals, which stay inside [0, 1]. Data: <a href=\"results.csv\">results.csv</a>, <a "
           "href=\"runs.csv\">runs.csv</a>.</p>\n";
   const std::vector<Headline> heads = headline(st, rows);
   write_file_atomically((rdir / "headline.csv").string(), headline_csv(heads));

@@ -14,6 +14,14 @@ struct Cell {
 Cell summarize(const std::vector<double>& values);
 double t_quantile_975(int df);
 
+// The 95 % Wilson score interval (z = 1.959964) of a binomial proportion: `successes` of `n`
+// runs, mean = successes / n. A share of runs is not a continuous metric: mean ± t·s/√n runs
+// below 0 and above 1 and shrinks to nothing at 0 or n successes; Wilson's stays inside [0, 1]
+// (0 of 10: [0, 0.2775]). n = 0: NaN.
+Cell wilson_interval(double successes, int n);
+// A 0/1-per-run metric (task_success): its finite values' mean with Wilson's interval.
+Cell summarize_proportion(const std::vector<double>& values);
+
 // One line (or bar group) of a plot: points at x with their interval.
 struct Point {
   double x = 0;
@@ -38,6 +46,9 @@ struct PlotSpec {
   std::string series_title = "series";  // the legend's heading in the page's table
   bool categorical_x = false;           // x = 0..k-1 with the points' xlabel tics
   bool bars = false;                    // clustered bars with error bars instead of lines
+  // The values are 0/1 per run and the points shares of runs, with Wilson intervals
+  // (summarize_proportion) instead of t-intervals; the tables say so.
+  bool proportion = false;
   std::vector<Series> series;
 };
 

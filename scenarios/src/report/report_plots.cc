@@ -46,6 +46,37 @@ Cell summarize(const std::vector<double>& values) {
   return c;
 }
 
+Cell wilson_interval(double successes, int n) {
+  Cell c;
+  c.n = n;
+  if (n <= 0) {
+    c.mean = c.lo = c.hi = NAN;
+    return c;
+  }
+  constexpr double z = 1.959964;  // the normal distribution's 0.975 quantile
+  const double z2n = z * z / n;
+  const auto lower = [&](double p) {
+    if (p <= 0) return 0.0;  // exactly: the formula gives 0 only up to rounding
+    const double centre = (p + z2n / 2) / (1 + z2n);
+    const double half = z / (1 + z2n) * std::sqrt(p * (1 - p) / n + z2n / (4 * n));
+    return std::max(0.0, centre - half);
+  };
+  c.mean = successes / n;
+  c.lo = lower(c.mean);
+  // The upper bound is the lower one of the failures, so that n of n ends at exactly 1.
+  c.hi = 1 - lower(1 - c.mean);
+  return c;
+}
+
+Cell summarize_proportion(const std::vector<double>& values) {
+  // The mean as summarize computes it (the tables' mean column stays the same number).
+  const Cell m = summarize(values);
+  if (m.n == 0) return m;
+  Cell c = wilson_interval(m.mean * m.n, m.n);
+  c.mean = m.mean;
+  return c;
+}
+
 std::string number_text(double v) {
   if (!std::isfinite(v)) return "";
   char b[40];
@@ -240,7 +271,8 @@ std::string plot_table_csv(const PlotSpec& p) {
 std::string plot_table_html(const PlotSpec& p) {
   std::ostringstream h;
   h << "<table><tr><th>" << html_escape(p.series_title) << "</th><th>" << html_escape(p.xlabel)
-    << "</th><th>n</th><th>mean</th><th>95% CI</th></tr>\n";
+    << "</th><th>n</th><th>" << (p.proportion ? "share" : "mean") << "</th><th>"
+    << (p.proportion ? "95 % Wilson interval" : "95% CI") << "</th></tr>\n";
   for (const Series& s : p.series)
     for (const Point& pt : s.points) {
       h << "<tr><td>" << html_escape(s.label) << "</td><td>"

@@ -7,17 +7,13 @@
 #include "motron/error.h"
 #include "motron/sim/bvh_export.h"
 #include "motron/sim/clip_npz.h"
+#include "motron/sim/file_list.h"
 #include "motron/sim/mocap_import.h"
 #include "motron/visibility_mask.h"
 
 namespace motron::sim {
 
 namespace {
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() > suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 // The clip and its mask (*has_mask says whether there is one to write).
 Clip read_input(const ConvertOptions& o, bool mask_kept, VisibilityMask* mask, bool* has_mask) {

@@ -13,8 +13,7 @@ namespace {
 
 bool has_suffix(const std::string& name, const std::vector<std::string>& suffixes) {
   for (const std::string& s : suffixes)
-    if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0)
-      return true;
+    if (ends_with(name, s)) return true;
   return false;
 }
 
@@ -27,6 +26,11 @@ void collect(const std::string& dir, const std::vector<std::string>& suffixes,
 }
 
 }  // namespace
+
+bool ends_with(const std::string& name, const std::string& suffix) {
+  return name.size() > suffix.size() &&
+         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
 
 const std::vector<std::string>& clip_file_suffixes() {
   static const std::vector<std::string> suffixes = {".bvh", ".bvh.gz", ".txt", ".txt.gz", ".mclip"};

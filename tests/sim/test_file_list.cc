@@ -38,6 +38,14 @@ TEST(FilesWithSuffix, MatchesTheWholeEnding) {
   EXPECT_EQ(files_with_suffix(d, {".txt", ".bvh"}), both);
 }
 
+TEST(EndsWith, ANameLongerThanTheEnding) {
+  EXPECT_TRUE(ends_with("walk.bvh.gz", ".bvh.gz"));
+  EXPECT_TRUE(ends_with("walk.bvh.gz", ".gz"));
+  EXPECT_FALSE(ends_with("walk.bvh.gz", ".bvh"));
+  EXPECT_FALSE(ends_with(".bvh.gz", ".bvh.gz"));  // an ending alone names no file
+  EXPECT_FALSE(ends_with("gz", ".gz"));
+}
+
 TEST(FilesWithSuffix, RecursiveOnlyWhenAsked) {
   const std::string d = test::scratch_dir("file_list_flat");
   touch(d + "/top.mclip");

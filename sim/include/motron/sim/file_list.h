@@ -7,6 +7,9 @@
 
 namespace motron::sim {
 
+// True if `name` ends in `suffix` and is longer than it (a name, not just an ending).
+bool ends_with(const std::string& name, const std::string& suffix);
+
 // The endings of the clip files the importers read (sim::import_clip): BVH, H3.6M expmap text,
 // each optionally gzipped, and the binary clip format.
 const std::vector<std::string>& clip_file_suffixes();

@@ -158,7 +158,11 @@ occluded_start=$(awk '$1 == "occluded_start:" {print $2}' "$OUT/sim_model_info.t
       echo "The decoder starts the occluded joints at their input (\`model.occluded_start: ${occluded_start:-identity}\`);"
     fi
     echo "zero velocity holds the value they had 2 s before the present. Plot:"
-    echo "[figures/occluded_leg_std.svg](figures/occluded_leg_std.svg). The paper's rendered samples are not made."
+    if [ -f docs/results_parts/occlusion_pictures.md ]; then
+      echo "[figures/occluded_leg_std.svg](figures/occluded_leg_std.svg). The paper's rendered samples follow the table."
+    else
+      echo "[figures/occluded_leg_std.svg](figures/occluded_leg_std.svg). The paper's rendered samples are not made."
+    fi
     echo
     CONFIG="$BCFG" CKPT="$SIM_CKPT" bash scripts/occlusion_figure.sh "$OUT/occlusion_figure"
     if [ -f docs/results_parts/occlusion_pictures.md ]; then echo; cat docs/results_parts/occlusion_pictures.md; fi

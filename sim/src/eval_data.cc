@@ -48,10 +48,6 @@ std::vector<const VisibilityMask*> EvalData::mask_pointers() const {
   return out;
 }
 
-std::vector<std::string> find_clip_files(const std::string& dir) {
-  return files_with_suffix(dir, clip_file_suffixes());
-}
-
 namespace {
 
 // Reads a clip (and its stored mask, if it is an augmented set's) at `fps` into `d`; returns its
@@ -103,12 +99,13 @@ void add_h36m_windows(EvalData& d, const std::string& data_dir, const std::strin
   d.average_over_actions = true;
 }
 
-// stride:S: windows every S frames of every clip file under data_dir.
+// stride:S: windows every S frames of every clip file under data_dir (.bvh, .txt, each optionally
+// .gz, and .mclip; sorted by path).
 void add_stride_windows(EvalData& d, const std::string& data_dir, int stride, double fps,
                         int history, int horizon) {
   std::vector<int> lengths;
   std::vector<std::string> actions;
-  for (const std::string& f : find_clip_files(data_dir)) {
+  for (const std::string& f : files_with_suffix(data_dir, clip_file_suffixes())) {
     add_clip(d, f, fps);
     lengths.push_back(d.clips.back()->num_frames());
     actions.push_back(action_from_clip_path(f));

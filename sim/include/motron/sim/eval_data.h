@@ -39,7 +39,4 @@ struct EvalData {
 EvalData load_eval_data(const std::string& data_dir, const std::string& protocol, double fps,
                         int history, int horizon);
 
-// Clip files (.bvh, .bvh.gz, .txt, .txt.gz, .mclip) in a folder and its subfolders, sorted.
-std::vector<std::string> find_clip_files(const std::string& dir);
-
 }  // namespace motron::sim

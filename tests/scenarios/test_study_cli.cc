@@ -8,9 +8,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include "../test_util.h"
 
@@ -63,11 +65,47 @@ pid_t start_study(const std::string& study, const std::string& out, const std::s
   return pid;
 }
 
-// Waits until `n` runs of OUT have finished, at most 2 minutes.
-void wait_for_runs(const std::string& out, int n) {
+// Occurrences of `what` in `text`.
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Waits until the driver's own runs.csv (rewritten after every reaped worker) lists at least
+// `n` done runs; false once a run failed or after 2 minutes.
+bool wait_for_runs(const std::string& out, int n) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (finished_runs(out) < n && std::chrono::steady_clock::now() < deadline)
+  for (std::string runs; count(runs, ",done,") < n; runs = read_file(out + "/runs.csv")) {
+    if (runs.find(",failed,") != std::string::npos) return false;
+    if (std::chrono::steady_clock::now() > deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+// The children of `parent` (from /proc).
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> kids;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = read_file(e.path().string() + "/stat");
+    const size_t close = stat.rfind(')');  // the command name may hold spaces
+    if (close == std::string::npos) continue;
+    char state = 0;
+    int ppid = 0;
+    if (std::sscanf(stat.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == parent)
+      kids.push_back(pid_t(std::stoi(name)));
+  }
+  return kids;
+}
+
+// A process that is gone or a zombie: it can write nothing more.
+bool exited(pid_t pid) {
+  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
+  const size_t close = stat.rfind(')');
+  return close == std::string::npos || stat.find(" Z ", close) == close + 1;
 }
 
 TEST(StudyCli, TwoShardsMergedEqualOneRun) {
@@ -118,17 +156,45 @@ TEST(StudyCli, SigkillMidStudyThenRerunGivesSameResults) {
   const std::string out = d + "/killed", log = d + "/killed.log";
   const pid_t pid = start_study(study, out, log);
   ASSERT_GT(pid, 0);
-  wait_for_runs(out, 3);
+  if (!wait_for_runs(out, 3)) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    FAIL() << "3 runs did not finish within 2 minutes, or one failed:\n" << read_file(log);
+  }
+  // Freeze the driver and its workers, so that none starts or finishes between the count below
+  // and the kill; then the driver dies, and its workers must die with it (they were stopped:
+  // only the death signal the driver arranged ends them).
+  // (Stopped between reaping one worker and starting the next, it may have none: let it go on.)
+  std::vector<pid_t> workers;
+  for (int attempt = 0; attempt < 500 && workers.empty(); ++attempt) {
+    kill(pid, SIGSTOP);
+    workers = children_of(pid);
+    if (workers.empty()) {
+      kill(pid, SIGCONT);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  for (pid_t w : workers) kill(w, SIGSTOP);
+  const int before = finished_runs(out);
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << read_file(log);
-  const int before = finished_runs(out);
-  ASSERT_GE(before, 3);
+  EXPECT_GE(before, 3);
   ASSERT_LT(before, 8) << "the study finished before it could be killed";
-  // The workers died with the driver: nothing more finishes.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_FALSE(workers.empty()) << "no worker was running at the kill";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (pid_t w : workers) {
+    while (!exited(w) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!exited(w)) {
+      kill(w, SIGKILL);
+      ADD_FAILURE() << "worker " << w << " outlived the killed driver";
+    }
+  }
   EXPECT_EQ(finished_runs(out), before);
+  const std::string runs = read_file(out + "/runs.csv");
+  EXPECT_LE(count(runs, ",done,"), before) << runs;
 
   CliRun again = run_cli("study " + study + " --out " + out + " --jobs 2 --no-report");
   ASSERT_EQ(again.status, 0) << again.out;
@@ -143,20 +209,37 @@ TEST(StudyCli, CtrlCStopsWithoutFailingRunsAndRerunFinishes) {
   const std::string study = small_study(d), out = d + "/out", log = d + "/out.log";
   const pid_t pid = start_study(study, out, log);
   ASSERT_GT(pid, 0);
-  wait_for_runs(out, 1);
+  if (!wait_for_runs(out, 1)) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    FAIL() << "no run finished within 2 minutes, or one failed:\n" << read_file(log);
+  }
+  // One run of eight is done and the driver is polling its workers: the signal arrives mid-study.
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
   const std::string text = read_file(log);
-  if (finished_runs(out) < 8) {
-    ASSERT_TRUE(WIFEXITED(status)) << text;
-    EXPECT_EQ(WEXITSTATUS(status), 130) << text;
-    EXPECT_NE(text.find("study interrupted"), std::string::npos) << text;
-  }
-  EXPECT_EQ(read_file(out + "/runs.csv").find(",failed,"), std::string::npos);
+  ASSERT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << text;
+  EXPECT_NE(text.find("study interrupted"), std::string::npos) << text;
+  const int done = finished_runs(out);
+  EXPECT_GE(done, 1);
+  EXPECT_LT(done, 8) << "the study ran on after SIGINT";
+  // runs.csv: a header and all 8 runs, the finished ones done, the stopped ones not failed.
+  ASSERT_TRUE(fs::exists(out + "/runs.csv"));
+  const std::string runs = read_file(out + "/runs.csv");
+  EXPECT_EQ(lines(runs), 1 + 8) << runs;
+  EXPECT_EQ(count(runs, ",done,"), done) << runs;
+  EXPECT_EQ(count(runs, ",missing,"), 8 - done) << runs;
+  EXPECT_EQ(count(runs, ",failed,"), 0) << runs;
   CliRun again = run_cli("study " + study + " --out " + out + " --jobs 2 --no-report");
   ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_NE(again.out.find(std::to_string(done) + " already finished, " + std::to_string(8 - done) +
+                           " to run"),
+            std::string::npos)
+      << again.out;
   EXPECT_EQ(finished_runs(out), 8);
+  EXPECT_EQ(count(read_file(out + "/runs.csv"), ",done,"), 8);
 }
 
 TEST(StudyCli, FailingRunIsRecordedAndTheStudyGoesOn) {

@@ -2,12 +2,17 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "../test_util.h"
 #include "motron/clip_io.h"
+#include "motron/clip_ops.h"
 
 namespace motron::test {
 namespace {
@@ -27,15 +32,76 @@ TEST(CliImport, InfoDescribesAClip) {
   EXPECT_NE(r.out.find("Shoulder_L[Shoulder]"), std::string::npos) << r.out;
 }
 
+double det3(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  return a.dot(b.cross(c));
+}
+
 TEST(CliImport, ConvertWritesAnMclip) {
   MOTRON_REQUIRE_CLI();
-  const std::string out = scratch_dir("cli_convert") + "/walk25.mclip";
+  const std::string dir = scratch_dir("cli_convert");
+  const std::string out = dir + "/walk25.mclip", plain_out = dir + "/walk25_plain.mclip";
   const CliRun r = run_cli("convert " + source_path(kWalk) + " " + out + " --fps 25 --mirror");
   ASSERT_EQ(r.status, 0) << r.out;
-  const Clip c = load_clip(out);
+  const CliRun p = run_cli("convert " + source_path(kWalk) + " " + plain_out + " --fps 25");
+  ASSERT_EQ(p.status, 0) << p.out;
+  const Clip c = load_clip(out), plain = load_clip(plain_out);
   EXPECT_EQ(c.fps, 25.0);
   EXPECT_EQ(c.num_frames(), 227);  // t = 0 .. 9.04 s at 25 Hz within the 9.067 s span
   EXPECT_EQ(c.num_joints(), 21);
+  ASSERT_EQ(plain.num_frames(), c.num_frames());
+
+  // Mirrored: every frame's joints are those of the unmirrored clip's partner joints (names
+  // _L <-> _R) reflected in a vertical plane. A reflection keeps heights and distances and
+  // reverses handedness; the unmirrored clip itself (a walk's left and right limbs are half a
+  // stride apart) satisfies none of this.
+  const Skeleton& s = plain.skeleton;
+  std::vector<int> partner(size_t(s.num_joints()));
+  int pairs = 0;
+  for (int j = 0; j < s.num_joints(); ++j) {
+    std::string name = s.joints[size_t(j)];
+    const size_t n = name.size();
+    if (n > 2 && (name.substr(n - 2) == "_L" || name.substr(n - 2) == "_R")) {
+      name[n - 1] = name[n - 1] == 'L' ? 'R' : 'L';
+      ++pairs;
+    }
+    const auto it = std::find(s.joints.begin(), s.joints.end(), name);
+    ASSERT_NE(it, s.joints.end()) << s.joints[size_t(j)];
+    partner[size_t(j)] = int(it - s.joints.begin());
+  }
+  EXPECT_EQ(pairs, 16);  // 4 per limb
+  const int hips = 0;
+  const auto joint = [&](const char* name) {
+    return int(std::find(s.joints.begin(), s.joints.end(), name) - s.joints.begin());
+  };
+  const int head = joint("Head"), hand_l = joint("Hand_L"), hand_r = joint("Hand_R");
+  ASSERT_LT(head, s.num_joints());
+  ASSERT_LT(hand_l, s.num_joints());
+  double max_height = 0, max_distance = 0, max_moved = 0;
+  for (int f = 0; f < c.num_frames(); ++f) {
+    std::vector<Vec3d> q, w;
+    clip_frame_world(c, f, &q, nullptr);
+    clip_frame_world(plain, f, &w, nullptr);
+    for (int j = 0; j < s.num_joints(); ++j) {
+      const Vec3d& pj = w[size_t(partner[size_t(j)])];
+      max_height = std::max(max_height, std::abs(q[size_t(j)].z() - pj.z()));
+      max_moved = std::max(max_moved, (q[size_t(j)] - w[size_t(j)]).norm());
+      for (int k = 0; k < j; ++k)
+        max_distance =
+            std::max(max_distance, std::abs((q[size_t(j)] - q[size_t(k)]).norm() -
+                                            (pj - w[size_t(partner[size_t(k)])]).norm()));
+    }
+    // Hips -> left hand, right hand, head: the mirrored triple has the opposite orientation.
+    const double dm =
+        det3(q[size_t(hand_l)] - q[hips], q[size_t(hand_r)] - q[hips], q[size_t(head)] - q[hips]);
+    const double dp =
+        det3(w[size_t(hand_r)] - w[hips], w[size_t(hand_l)] - w[hips], w[size_t(head)] - w[hips]);
+    EXPECT_NEAR(dm, -dp, 1e-4 + 0.01 * std::abs(dp)) << "frame " << f;
+  }
+  // Bandai's left and right bones differ in length by under a millimetre (the mirror keeps
+  // each bone's own length).
+  EXPECT_LT(max_height, 2e-3) << "a joint's height is not its partner's";
+  EXPECT_LT(max_distance, 2e-3) << "the mirror is not an isometry";
+  EXPECT_GT(max_moved, 0.2) << "the mirrored clip is the unmirrored one";
   // And info reads the result back.
   const CliRun i = run_cli("info " + out);
   ASSERT_EQ(i.status, 0) << i.out;

@@ -89,6 +89,14 @@ void expect_matches_golden(const Image& img, const std::string& name) {
   EXPECT_LE(d.fraction_differing, 0.01) << kept << " vs " << golden;
 }
 
+// A skip or failure inside the helper returns from the helper only: end the test there too, so
+// that nothing after it runs against a golden image the helper has just rewritten.
+#define EXPECT_MATCHES_GOLDEN(img, name)                                            \
+  do {                                                                              \
+    expect_matches_golden(img, name);                                               \
+    if (::testing::Test::IsSkipped() || ::testing::Test::HasFatalFailure()) return; \
+  } while (0)
+
 // Pixels whose colour differs from `base` by more than `threshold` in any channel.
 int differing_pixels(const Image& a, const Image& base, int threshold,
                      std::vector<bool>* mask = nullptr) {
@@ -114,7 +122,7 @@ TEST(RenderScene, GoldenReplayQuality) {
   const Image img = r.render(s.data.get());
   ASSERT_EQ(img.width, 640);
   ASSERT_EQ(img.height, 480);
-  expect_matches_golden(img, "golden_replay_quality");
+  EXPECT_MATCHES_GOLDEN(img, "golden_replay_quality");
 }
 
 TEST(RenderScene, GoldenGhostsFastWithOverlay) {
@@ -123,7 +131,7 @@ TEST(RenderScene, GoldenGhostsFastWithOverlay) {
   const ForecastFrame f = three_mode_forecast();
   const Image img = r.render(s.data.get(), &f);
   EXPECT_GT(r.last_ghost_geoms(), 0);
-  expect_matches_golden(img, "golden_ghosts_fast");
+  EXPECT_MATCHES_GOLDEN(img, "golden_ghosts_fast");
 
   // The golden came from this code and its tolerance would let the p = 0.1 ghost vanish, so
   // check every ghost on its own. The same frame with every probability 0 (no ghost geoms; the
@@ -261,8 +269,11 @@ TEST(RenderScene, VisibleOpacityGrowsWithProbability) {
     const double change = mean_change(r.render(s.data.get(), &f));
     EXPECT_GT(change, previous + 1.0) << "p = " << p;
     // The blend is linear in the visible opacity: change / change_at_0.95 = 0.95 p / 0.95.
-    // A ghost's own overlapping capsules blend twice, so allow 0.1 either way.
-    EXPECT_NEAR(change / at_full, p, 0.1) << "p = " << p;
+    // A ghost's own overlapping capsules blend twice, which raises the ratio by up to 10 %: allow
+    // 25 % of p (an invisible ghost, ratio 0, or one at full opacity, ratio 1, fails at every p).
+    std::printf("p = %.2f: change %.2f of %.2f, ratio %.3f\n", p, change, at_full,
+                change / at_full);
+    EXPECT_NEAR(change / at_full, p, 0.25 * p) << "p = " << p;
     previous = change;
   }
   EXPECT_GT(at_full, previous);

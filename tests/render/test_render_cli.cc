@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_frames.h"
@@ -92,9 +94,21 @@ TEST(RenderCli, BadArgumentsExitWithTwo) {
   MOTRON_REQUIRE_CLI();
   const std::string dir = test::scratch_dir("render_cli_bad");
   const std::string clip = test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz");
-  EXPECT_EQ(run("--clip " + dir + "/missing.bvh --out " + dir), 2);
-  EXPECT_EQ(run("--clip " + clip + " --out " + dir + " --camera nowhere --to-ms 40"), 2);
-  EXPECT_EQ(run("--clip " + clip + " --out " + dir + " --video " + dir + "/x.mp4 --width 321"), 2);
+  // Each refusal names what is wrong, and nothing is rendered.
+  const std::pair<std::string, std::string> cases[] = {
+      {"--clip " + dir + "/missing.bvh --out " + dir,
+       "error: " + dir + "/missing.bvh: cannot open file"},
+      {"--clip " + clip + " --out " + dir + " --camera nowhere --to-ms 40",
+       "error: the model has no camera named 'nowhere'"},
+      {"--clip " + clip + " --out " + dir + " --video " + dir + "/x.mp4 --width 321",
+       "video frame size must be positive and even (yuv420p), got 321x480"}};
+  for (const auto& [args, message] : cases) {
+    const test::CliRun r = test::run_cli("render " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + frame_name(0)));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.mp4"));
 }
 
 // Pixels below the overlay's top block (whose label line may run past in_overlay's left

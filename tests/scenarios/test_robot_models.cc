@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "motron/sim/mujoco_util.h"
@@ -241,12 +242,27 @@ TEST_F(Ur5eTest, ForwardKinematicsEqualsTheDhChain) {
   EXPECT_NEAR(d_->site_xpos[3 * flange + 2], 0.1625 - 0.0997, 1e-9);
 }
 
+// The link masses Universal Robots publishes with the UR5e DH parameters (kg, 3 decimals, cited
+// in scenarios/robots/README.md) and the 0.5 kg gripper stand-in.
 TEST_F(Ur5eTest, MassIsThatOfAUr5e) {
-  double total = 0.0;
+  const std::vector<std::pair<const char*, double>> published = {
+      {"ur5e/base", 4.0},           {"ur5e/shoulder_link", 3.761}, {"ur5e/upper_arm_link", 8.058},
+      {"ur5e/forearm_link", 2.846}, {"ur5e/wrist_1_link", 1.37},   {"ur5e/wrist_2_link", 1.3},
+      {"ur5e/wrist_3_link", 0.365}, {"ur5e/gripper", 0.5}};
+  double total = 0.0, arm = 0.0;
   for (int b = 1; b < m_->nbody; ++b) total += m_->body_mass[b];
-  std::printf("UR5e total mass %.3f kg\n", total);
-  EXPECT_GE(total, 15.0);
-  EXPECT_LE(total, 25.0);
+  for (const auto& [name, kg] : published) {
+    const int b = mj_name2id(m_.get(), mjOBJ_BODY, name);
+    ASSERT_GE(b, 0) << name;
+    EXPECT_NEAR(m_->body_mass[b], kg, 5e-4) << name;  // the published rounding
+    if (std::string(name) != "ur5e/gripper") arm += m_->body_mass[b];
+  }
+  std::printf("UR5e total mass %.3f kg (arm %.3f kg)\n", total, arm);
+  EXPECT_NEAR(total, 22.2, 8 * 5e-4);  // no other body carries mass
+  // The datasheet's 20.6 kg (without a tool) is 1.1 kg below the sum of UR's published link
+  // masses (21.700 kg); the model follows the link table, so allow that difference and no more.
+  EXPECT_NEAR(arm, 21.7, 7 * 5e-4);
+  EXPECT_NEAR(arm, 20.6, 1.1 + 7 * 5e-4);
 }
 
 TEST_F(Ur5eTest, GeomsCollideWithFloorHumanoidAndRobotsButNotThemselvesAtRest) {
@@ -349,7 +365,8 @@ TEST(MobileBase, MassAndCollisionBits) {
   ModelPtr m = load_model_file(robot_path("mobile_base.xml"));
   double total = 0.0;
   for (int b = 1; b < m->nbody; ++b) total += m->body_mass[b];
-  EXPECT_NEAR(total, 40.0, 5.0);
+  // The README's figure: a 36 kg chassis and four 1 kg wheels, given in whole kilograms.
+  EXPECT_NEAR(total, 36.0 + 4 * 1.0, 1e-9);
   int colliding = 0;
   for (int g = 0; g < m->ngeom; ++g) {
     const char* name = mj_id2name(m.get(), mjOBJ_GEOM, g);

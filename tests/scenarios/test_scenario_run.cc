@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "motron/error.h"
 #include "motron/scenarios/runner/runner.h"
@@ -20,6 +24,20 @@ Scenario scenario(const std::string& name, const std::string& text,
 
 double metric(const RunSummary& r, const std::string& m, int h, const std::string& g) {
   return r.metrics.value(m, h, g);
+}
+
+// The cells of each line of a CSV file without quoted cells (the run outputs have none).
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(test::read_file(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    for (std::string cell; std::getline(l, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
 }
 
 TEST(ScenarioRun, SameSeedGivesByteIdenticalResults) {
@@ -145,9 +163,59 @@ TEST(ScenarioRun, WritesEveryOutputAndNothingOnBadInput) {
   run_scenario(s, o);
   for (const char* f : {"results.csv", "summary.json", "masks.csv", "trace.csv", "timings.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
-  EXPECT_EQ(test::read_file(dir + "/run/results.csv")
-                .rfind("run,metric,horizon_ms,joint_group,value\n", 0),
-            0u);
+  const std::string results = test::read_file(dir + "/run/results.csv");
+  EXPECT_EQ(results.rfind("run,metric,horizon_ms,joint_group,value\n", 0), 0u);
+  // 2.2 s at the 25 Hz control rate: steps at 0, 40, ..., 2160 ms.
+  const int steps = 55;
+  const std::vector<std::vector<std::string>> masks = csv_rows(dir + "/run/masks.csv");
+  ASSERT_EQ(masks.size(), size_t(1 + steps));
+  EXPECT_EQ(masks[0], (std::vector<std::string>{"step", "time_ms", "dropped", "mask"}));
+  const std::vector<std::vector<std::string>> trace = csv_rows(dir + "/run/trace.csv");
+  ASSERT_EQ(trace.size(), size_t(1 + steps));
+  EXPECT_EQ(trace[0][0] + "," + trace[0][1] + "," + trace[0][2], "step,time_ms,speed_scale");
+  for (int i = 1; i <= steps; ++i) {
+    // No occlusion model: every frame arrives with all 21 joints seen.
+    EXPECT_EQ(masks[size_t(i)],
+              (std::vector<std::string>{std::to_string(i - 1), std::to_string(40 * (i - 1)), "0",
+                                        std::string(21, '1')}));
+    ASSERT_EQ(trace[size_t(i)].size(), trace[0].size()) << "trace row " << i;
+    EXPECT_EQ(trace[size_t(i)][0], std::to_string(i - 1));
+    EXPECT_EQ(trace[size_t(i)][1], std::to_string(40 * (i - 1)));
+    const double scale = std::stod(trace[size_t(i)][2]);
+    EXPECT_GE(scale, 0.0);
+    EXPECT_LE(scale, 1.0);
+  }
+  // timings.csv: each stage's milliseconds per call is its seconds over its calls, the whole
+  // step ran 55 times, and the real-time factor is 2.2 s simulated over the total.
+  std::map<std::string, std::vector<std::string>> stage;
+  for (const auto& row : csv_rows(dir + "/run/timings.csv")) stage[row[0]] = row;
+  ASSERT_EQ(stage["stage"], (std::vector<std::string>{"stage", "seconds", "calls", "ms_per_call"}));
+  for (const char* st : {"physics", "replay", "safety", "occlusion", "total"}) {
+    ASSERT_EQ(stage[st].size(), 4u) << st;
+    EXPECT_EQ(stage[st][2], std::to_string(steps)) << st;
+    const double sec = std::stod(stage[st][1]), ms = std::stod(stage[st][3]);
+    EXPECT_NEAR(ms, 1000 * sec / steps, 1e-6 * ms + 1e-9) << st;
+  }
+  ASSERT_GE(stage["real_time_factor"].size(), 2u);
+  EXPECT_NEAR(std::stod(stage["real_time_factor"][1]), 2.2 / std::stod(stage["total"][1]),
+              1e-6 * std::stod(stage["real_time_factor"][1]));
+  // summary.json: the run's identity, its step count, and every row of results.csv.
+  const std::string summary = test::read_file(dir + "/run/summary.json");
+  for (const char* field : {"\"run\": \"test_crossing\"", "\"task\": \"crossing\"",
+                            "\"forecaster\": \"zero-velocity\"", "\"seed\": 1,", "\"steps\": 55,"})
+    EXPECT_NE(summary.find(field), std::string::npos) << field << "\n" << summary;
+  const std::vector<std::vector<std::string>> rows = csv_rows(dir + "/run/results.csv");
+  ASSERT_GT(rows.size(), 10u);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    ASSERT_EQ(r.size(), 5u) << i;
+    EXPECT_EQ(r[0], "test_crossing");
+    // (JSON has no NaN: summary.json writes null.)
+    const std::string entry =
+        "{\"metric\": \"" + r[1] + "\", \"horizon_ms\": " + (r[2].empty() ? "null" : r[2]) +
+        ", \"joint_group\": \"" + r[3] + "\", \"value\": " + (r[4] == "nan" ? "null" : r[4]) + ",";
+    EXPECT_NE(summary.find(entry), std::string::npos) << entry;
+  }
   // A checkpoint of another skeleton fails at setup: no output folder at all.
   Scenario bad = s;
   bad.forecaster.kind = ForecasterKind::kMotron;

@@ -53,12 +53,12 @@ struct MixtureLossScratch {
   // SIMD kernels split the work the same way on every call and the results do not depend on
   // where the heap placed the buffer (bit-reproducible training; motron/aligned_vector.h).
   AlignedVector<S> ex, th;
-  // The running loss. Kept in memory rather than in a local: the compiler then cannot prove it
-  // apart from the gamma / gsum stores of the per-step loop, so `loss += c * lp` stays one
-  // load-FMA-store in every build. As a register-carried loop sum, GCC's FMA-chain avoidance
-  // (-march=native on AMD Zen) splits it into a multiply and an add depending on how the loops
-  // around it were versioned, and the loss would differ in its last bit between builds of the
-  // same code.
+  // The running loss. Kept in memory, not in a local: the compiler cannot then prove it apart
+  // from the gamma / gsum stores of the per-step loop and keeps no register chain, so
+  // `loss += c * lp` is contracted to one FMA (where the target has FMA) whatever the loops
+  // around it look like. As a register-carried sum, GCC's FMA-chain avoidance (-march=native on
+  // AMD Zen) kept or split that FMA depending on how the loops around it were versioned: cutting
+  // mixture_loss into stages changed the double loss in its last bit until the sum moved here.
   S loss = 0;
 };
 

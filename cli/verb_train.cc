@@ -1,5 +1,6 @@
 // motron-sim train CONFIG.yaml [--resume CKPT | --init-from CKPT] [--iterations N] [--out DIR]
-//                 [--threads N] [--warmup N]
+//                 [--threads N] [--warmup N] [--seed S]: the options of sim::run_training
+// (motron/sim/training_run.h) and the Ctrl-C/SIGTERM handlers that stop it cleanly.
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -17,6 +18,20 @@ extern "C" void on_stop_signal(int sig) {
   g_stop.store(true);
   // A second Ctrl-C ends the program at once.
   std::signal(sig, SIG_DFL);
+}
+
+// The training run with progress on standard output, stopped cleanly by Ctrl-C/SIGTERM.
+void train_until_done_or_signalled(sim::TrainRunOptions o) {
+  g_stop.store(false);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  o.log = &std::cout;
+  o.stop = &g_stop;
+  const sim::TrainRunResult r = sim::run_training(o);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  std::cout << (r.stopped ? "interrupted" : "done") << " at iteration " << r.end_iteration
+            << "; last checkpoint " << r.last_checkpoint << "\n";
 }
 
 }  // namespace
@@ -58,19 +73,7 @@ void add_train_verb(CLI::App& app) {
   cmd->add_option("--seed", opt->seed,
                   "Training seed (default train.seed): repeated runs of one configuration")
       ->check(CLI::NonNegativeNumber);
-  cmd->callback([opt] {
-    g_stop.store(false);
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
-    sim::TrainRunOptions o = *opt;
-    o.log = &std::cout;
-    o.stop = &g_stop;
-    const sim::TrainRunResult r = sim::run_training(o);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    std::cout << (r.stopped ? "interrupted" : "done") << " at iteration " << r.end_iteration
-              << "; last checkpoint " << r.last_checkpoint << "\n";
-  });
+  cmd->callback([opt] { train_until_done_or_signalled(*opt); });
 }
 
 }  // namespace motron::cli

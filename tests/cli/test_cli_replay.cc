@@ -6,11 +6,12 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../test_util.h"
-#include "motron/sim/mjcf_humanoid.h"
 #include "render/cli_frames.h"
 
 namespace motron::test {
@@ -23,15 +24,22 @@ double field(const std::string& out, const std::string& key) {
   return std::stod(out.substr(at + key.size()));
 }
 
-// The verb writes the generator's model of the named skeleton (whether the committed file is
-// up to date is HumanoidModels.CommittedH36mModelIsUpToDate's business).
+// The verb writes the committed models (reviewed files: bandai.xml is checked against its BVH
+// file's offsets by HumanoidModels.CommittedBandaiModelHasTheBvhOffsets), for a named skeleton
+// and for a clip's.
 TEST(CliHumanoid, WritesTheGeneratedModel) {
   MOTRON_REQUIRE_CLI();
-  const std::string path = scratch_dir("cli_humanoid") + "/h36m.xml";
-  const CliRun r = run_cli("humanoid h36m --out " + path);
+  const std::string dir = scratch_dir("cli_humanoid");
+  CliRun r = run_cli("humanoid h36m --out " + dir + "/h36m.xml");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("nq 95"), std::string::npos) << r.out;
-  EXPECT_EQ(read_file(path), sim::humanoid_mjcf(h36m_skeleton()));
+  EXPECT_NE(r.out.find("nq 95"), std::string::npos) << r.out;  // 7 + 4 x 22
+  EXPECT_TRUE(read_file(dir + "/h36m.xml") == read_file(source_path("humanoid_models/h36m.xml")));
+  r = run_cli("humanoid " + source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz") +
+              " --out " + dir + "/bandai.xml");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("nq 87"), std::string::npos) << r.out;  // 7 + 4 x 20
+  EXPECT_TRUE(read_file(dir + "/bandai.xml") ==
+              read_file(source_path("humanoid_models/bandai.xml")));
 }
 
 TEST(CliReplay, ReplaysAShippedClipOnTheCommittedHumanoid) {
@@ -73,8 +81,40 @@ TEST(CliDemo, ReplaysEveryShippedClipAndRendersTheForecast) {
       run_cli("demo --out " + out + " --study " + source_path("tests/data/study_tiny.yaml"));
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("demo: 2 scenario runs"), std::string::npos) << r.out;
-  EXPECT_TRUE(std::filesystem::exists(out + "/report.html")) << r.out;
-  EXPECT_NE(read_file(out + "/results.csv").find(",oracle,1,mae_l2,80,all,"), std::string::npos);
+  ASSERT_TRUE(std::filesystem::exists(out + "/report.html")) << r.out;
+  EXPECT_EQ(read_file(out + "/runs.csv"),
+            "run,status,exit,detail,forecaster.type,seed\n"
+            "r0000-zero-velocity_1,done,0,,zero-velocity,1\n"
+            "r0001-oracle_1,done,0,,oracle,1\n");
+  const std::string page = read_file(out + "/report.html");
+  EXPECT_NE(page.find("<p>2 of 2 runs finished, 0 failed, 0 missing."), std::string::npos);
+  // results.csv: the oracle forecasts the true future, so its error is 0 at every horizon; zero
+  // velocity's is not. The page's error table shows each run's 80 ms value (one seed: n = 1).
+  std::istringstream results(read_file(out + "/results.csv"));
+  std::string line;
+  int oracle_rows = 0;
+  std::map<std::string, std::string> at_80;
+  while (std::getline(results, line)) {
+    std::vector<std::string> c;
+    std::istringstream l(line);
+    for (std::string cell; std::getline(l, cell, ',');) c.push_back(cell);
+    if (c.size() != 7 || c[3] != "mae_l2" || c[5] != "all") continue;
+    if (c[1] == "oracle") {
+      ++oracle_rows;
+      EXPECT_EQ(c[6], "0") << line;
+    }
+    if (c[4] == "80") at_80[c[1]] = c[6];
+  }
+  EXPECT_GE(oracle_rows, 5);
+  ASSERT_EQ(at_80.size(), 2u);
+  EXPECT_GT(std::stod(at_80["zero-velocity"]), 0.05);
+  for (const auto& [type, label] : std::map<std::string, std::string>{
+           {"zero-velocity", "zero velocity"}, {"oracle", "oracle (true future)"}}) {
+    char cell[64];
+    std::snprintf(cell, sizeof(cell), "%g", std::stod(at_80[type]));
+    const std::string want = "<tr><td>" + label + "</td><td>80</td><td>1</td><td>" + cell + "</td>";
+    EXPECT_NE(page.find(want), std::string::npos) << want;
+  }
   // The forecast stage renders the clip the shipped model was trained for (the set-2 walk) and
   // skips the two 26-joint set-1 clips.
   EXPECT_NE(r.out.find("forecast video (3 clips)"), std::string::npos) << r.out;

@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "../test_util.h"
 #include "motron/error.h"
@@ -120,7 +125,7 @@ TEST(HumanoidMjcf, RejectsInvalidSkeleton) {
 }
 
 // Freshness of the committed h36m.xml (the one test of it): exactly what the generator produces
-// today. (CliHumanoid checks only that the verb writes the generator's output.)
+// today. (Its independent check: CommittedBandaiModelHasTheBvhOffsets below.)
 TEST(HumanoidModels, CommittedH36mModelIsUpToDate) {
   const std::string path = test::source_path("humanoid_models/h36m.xml");
   EXPECT_TRUE(read_file(path) == humanoid_mjcf(h36m_skeleton()))
@@ -142,6 +147,56 @@ void expect_model_up_to_date(const std::string& model, const std::string& clip_r
 TEST(HumanoidModels, CommittedBandaiModelsAreUpToDate) {
   expect_model_up_to_date("bandai.xml", "assets/mocap/dataset-2_walk_normal_001.bvh.gz");
   expect_model_up_to_date("bandai_end_sites.xml", "assets/mocap/dataset-1_bow_normal_001.bvh.gz");
+}
+
+// The JOINT names and OFFSETs (cm) of a gzipped BVH file, read as text (gzip -dc), not with the
+// importer.
+std::vector<std::pair<std::string, std::array<double, 3>>> bvh_offsets(const std::string& path) {
+  std::vector<std::pair<std::string, std::array<double, 3>>> joints;
+  FILE* p = popen(("gzip -dc '" + path + "'").c_str(), "r");
+  if (!p) return joints;
+  std::string text;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof(buf), p)) > 0;) text.append(buf, n);
+  pclose(p);
+  std::istringstream in(text.substr(0, text.find("MOTION")));
+  std::string word, name;
+  while (in >> word) {
+    if (word == "JOINT") {
+      in >> name;
+    } else if (word == "OFFSET" && !name.empty()) {
+      std::array<double, 3> o{};
+      in >> o[0] >> o[1] >> o[2];
+      joints.push_back({name, o});
+      name.clear();  // an End Site's OFFSET follows no JOINT line
+    }
+  }
+  return joints;
+}
+
+// The committed bandai.xml against the BVH file itself: one body per JOINT, each below the hips
+// placed at its OFFSET in metres (the rig's axes are kept; the root's height is the model's).
+TEST(HumanoidModels, CommittedBandaiModelHasTheBvhOffsets) {
+  const auto joints =
+      bvh_offsets(test::source_path("assets/mocap/dataset-2_walk_normal_001.bvh.gz"));
+  ASSERT_EQ(joints.size(), 21u);
+  EXPECT_EQ(joints[0].first, "Hips");
+  const std::string xml = read_file(test::source_path("humanoid_models/bandai.xml"));
+  size_t bodies = 0;
+  for (size_t at = xml.find("<body "); at != std::string::npos; at = xml.find("<body ", at + 1))
+    ++bodies;
+  EXPECT_EQ(bodies, joints.size());
+  for (size_t j = 1; j < joints.size(); ++j) {
+    const std::string key = "<body name=\"" + joints[j].first + "\" pos=\"";
+    const size_t at = xml.find(key);
+    ASSERT_NE(at, std::string::npos) << joints[j].first;
+    double pos[3];
+    ASSERT_EQ(std::sscanf(xml.c_str() + at + key.size(), "%lf %lf %lf", &pos[0], &pos[1], &pos[2]),
+              3)
+        << joints[j].first;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(pos[c], joints[j].second[size_t(c)] / 100, 1e-6) << joints[j].first << " " << c;
+  }
 }
 
 TEST(HumanoidMjcf, BandaiModelHasAJointPerDynamicJointAndAHead) {

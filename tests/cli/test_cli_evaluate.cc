@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -66,6 +67,24 @@ std::string write_walk_clip(const std::string& dir) {
   const std::string path = dir + "/walk_1.mclip";
   save_clip(c, path);
   return path;
+}
+
+// Best-of-n keeps, per window, the mode of the n likeliest with the lowest error averaged over
+// the horizon; the likeliest mode is among them: so, averaged over the horizon (and the
+// windows), bo5 <= bo3 <= mlmode.
+void expect_best_of_order(const std::string& csv, const std::string& action,
+                          const std::string& metric, int horizon) {
+  std::map<std::string, double> mean;
+  for (const char* method : {"mlmode", "bo3", "bo5"}) {
+    for (int t = 1; t <= horizon; ++t)
+      mean[method] += csv_value(csv, std::string(method) + "," + action + "," +
+                                         std::to_string(40 * t) + "," + metric + ",") /
+                      horizon;
+    EXPECT_GE(mean[method], 0.0) << method << " " << metric;
+  }
+  const double tol = 1e-8 * (1 + mean["mlmode"]);  // the CSV's 9 significant digits
+  EXPECT_LE(mean["bo5"], mean["bo3"] + tol) << metric;
+  EXPECT_LE(mean["bo3"], mean["mlmode"] + tol) << metric;
 }
 
 // A tiny randomly initialised H3.6M-skeleton model with the position branch (history 6, hidden
@@ -259,12 +278,27 @@ TEST(CliEvaluate, MotronCheckpointAndForecast) {
         "motron,spin,200,kde_nll,", "motron,spin,120,apd,", "motron,spin,40,ade,",
         "motron,spin,200,fde,", "motron,spin,40,coverage_50,", "motron,average,200,coverage_99,",
         "motron,spin,120,coverage_radius_90_mm,", "zero_velocity,spin,40,mae_l2,"}) {
-    EXPECT_GT(csv_value(csv, row), -1e8) << row;
+    EXPECT_TRUE(std::isfinite(csv_value(csv, row))) << row;
+    EXPECT_GT(csv_value(csv, row), -1e8) << row;  // present
     EXPECT_EQ(csv_windows(csv, row), 5) << row;
   }
-  for (const char* row : {"motron,spin,40,coverage_50,", "motron,average,200,coverage_99,"}) {
-    EXPECT_GE(csv_value(csv, row), 0.0) << row;
-    EXPECT_LE(csv_value(csv, row), 1.0) << row;
+  // Zero velocity lags the spin by 0.1 rad per 40 ms step.
+  EXPECT_NEAR(csv_value(csv, "zero_velocity,spin,40,mae_l2,"), 0.1, 1e-6);
+  expect_best_of_order(csv, "spin", "mae_l2", cfg.horizon);
+  expect_best_of_order(csv, "spin", "mpjpe_mm", cfg.horizon);
+  for (int t = 1; t <= cfg.horizon; ++t) {
+    const std::string ms = std::to_string(40 * t);
+    for (const char* m : {"mae_l2,", "mpjpe_mm,"})
+      for (const char* method : {"wmean", "mlmode", "bo3", "bo5"})
+        EXPECT_GE(csv_value(csv, std::string(method) + ",spin," + ms + "," + m), 0.0) << method;
+    for (const char* m : {"apd,", "ade,", "fde,", "coverage_radius_90_mm,"})
+      EXPECT_GE(csv_value(csv, "motron,spin," + ms + "," + m), 0.0) << m << ms;
+    // The 50 % region lies inside the 99 % one: it cannot cover more often.
+    const double c50 = csv_value(csv, "motron,spin," + ms + ",coverage_50,");
+    const double c99 = csv_value(csv, "motron,spin," + ms + ",coverage_99,");
+    EXPECT_GE(c50, 0.0) << ms;
+    EXPECT_LE(c50, c99) << ms;
+    EXPECT_LE(c99, 1.0) << ms;
   }
   // The NLL per step is the library's: minus the forecast distribution's log-likelihood of
   // the true future, averaged over the five windows (the CSV keeps 9 significant digits).
@@ -339,9 +373,11 @@ TEST(CliEvaluate, PositionModelReportsTheRootError) {
        {"wmean,walk,40,root_error_m,", "mlmode,walk,200,root_error_m,",
         "bo3,average,80,root_error_m,", "bo5,walk,120,root_error_m,",
         "zero_velocity,walk,40,root_error_m,", "constant_velocity,walk,200,root_error_m,"}) {
-    EXPECT_GT(csv_value(csv, row), -1e8) << row;
+    EXPECT_GE(csv_value(csv, row), 0.0) << row;  // present (absent rows read -1e9), a distance
     EXPECT_EQ(csv_windows(csv, row), 5) << row;
   }
+  expect_best_of_order(csv, "walk", "root_error_m", cfg.horizon);
+  EXPECT_NEAR(csv_value(csv, "zero_velocity,walk,40,root_error_m,"), 0.05, 1e-9);
   EXPECT_NEAR(csv_value(csv, "zero_velocity,walk,200,root_error_m,"), 0.25, 1e-9);
   EXPECT_NEAR(csv_value(csv, "constant_velocity,walk,200,root_error_m,"), 0.0, 1e-9);
   // W-Mean: the distance of the forecast's probability-weighted root from the truth, averaged
@@ -554,8 +590,7 @@ TEST(CliEvaluate, ResultsScriptsCalibrationTableReadsTheCoverageRows) {
   EXPECT_NE(r.out.find("| root position | 90 % ball (calibrated: 0.891) | 0.500 |"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("| mean 90 % radius (mm) | 8 | 16 | 32 | 40 |"), std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("| mean 90 % radius (mm) | 8 | 16 | 32 | 40 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the 90 % ball holds 0.750 for the occluded joints against 0.850 for the "
                        "visible ones"),
             std::string::npos)

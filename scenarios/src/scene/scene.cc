@@ -7,10 +7,10 @@
 #include <limits>
 #include <sstream>
 
-#include "motron/scenarios/scene/mjcf_text.h"
 #include "motron/clip_ops.h"
 #include "motron/error.h"
 #include "motron/scenarios/runner/run_metrics.h"
+#include "motron/scenarios/scene/mjcf_text.h"
 #include "motron/sim/mjcf_humanoid.h"
 
 namespace motron::scenarios {
@@ -52,6 +52,178 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+// True when `body` is `root` or below it in the kinematic tree (body 0, the world, is below
+// nothing).
+bool in_subtree(const mjModel* m, int body, int root) {
+  for (int b = body; b > 0; b = m->body_parentid[b])
+    if (b == root) return true;
+  return false;
+}
+
+// ---- composing the MJCF text ----
+
+// The humanoid's document into `doc`: generated from the clip's skeleton ("auto") or the
+// scenario's own file. Returns the prefix of its names.
+std::string load_human(const Scenario& s, const Clip& clip, tinyxml2::XMLDocument* doc) {
+  if (s.human.humanoid == "auto") {
+    sim::HumanoidOptions ho;
+    ho.prefix = "human/";
+    ho.model_name = "scenario " + s.name;
+    ho.scene = true;
+    const std::string xml = sim::humanoid_mjcf(clip.skeleton, ho);
+    doc->Parse(xml.c_str());
+    return ho.prefix;
+  }
+  const std::string xml = read_text(s.human.humanoid);
+  if (doc->Parse(xml.c_str()) != tinyxml2::XML_SUCCESS)
+    throw file_error(s.human.humanoid, doc->ErrorLineNum(),
+                     std::string("human.humanoid: ") + doc->ErrorStr());
+  return "";
+}
+
+// The scene-wide settings on the humanoid's document, its geoms made kinematic; returns its
+// <worldbody>.
+tinyxml2::XMLElement* prepare_scene(const Scenario& s, tinyxml2::XMLDocument* doc) {
+  tinyxml2::XMLElement* root = doc->FirstChildElement("mujoco");
+  if (!root) throw file_error(s.path, 0, "human.humanoid: not an MJCF document");
+  tinyxml2::XMLElement* option = child_or_new(root, "option");
+  option->SetAttribute("timestep", mjcf_number(s.timestep).c_str());
+  // Every human–robot geom pair within the proximity margin is a (mostly inactive) contact.
+  tinyxml2::XMLElement* size = child_or_new(root, "size");
+  size->SetAttribute("nconmax", "800");
+  size->SetAttribute("njmax", "600");
+  tinyxml2::XMLElement* worldbody = child_or_new(root, "worldbody");
+  for (tinyxml2::XMLElement* b = worldbody->FirstChildElement("body"); b;
+       b = b->NextSiblingElement("body"))
+    make_human_geoms_kinematic(b);
+  return worldbody;
+}
+
+// Copies the robot model's sections into `doc` (scene.h), its first body placed at the
+// scenario's base pose for the arm's tasks. Returns that body's name, the robot's base.
+std::string merge_robot(const Scenario& s, tinyxml2::XMLDocument* doc) {
+  tinyxml2::XMLDocument rdoc;
+  const std::string rtext = read_text(s.robot.model);
+  if (rdoc.Parse(rtext.c_str()) != tinyxml2::XML_SUCCESS)
+    throw file_error(s.robot.model, rdoc.ErrorLineNum(),
+                     std::string("robot.model: ") + rdoc.ErrorStr());
+  tinyxml2::XMLElement* rroot = rdoc.FirstChildElement("mujoco");
+  if (!rroot) throw file_error(s.robot.model, 0, "robot.model: not an MJCF document");
+  tinyxml2::XMLElement* root = doc->FirstChildElement("mujoco");
+  std::string robot_base;
+  for (const char* section : {"default", "asset", "custom", "worldbody", "contact", "actuator"}) {
+    tinyxml2::XMLElement* src = rroot->FirstChildElement(section);
+    if (!src) continue;
+    tinyxml2::XMLElement* dst = child_or_new(root, section);
+    for (tinyxml2::XMLElement* c = src->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      tinyxml2::XMLNode* copy = c->DeepClone(doc);
+      dst->InsertEndChild(copy);
+      if (std::string(section) == "worldbody" && std::string(c->Name()) == "body" &&
+          robot_base.empty()) {
+        tinyxml2::XMLElement* body = copy->ToElement();
+        robot_base = body->Attribute("name") ? body->Attribute("name") : "";
+        if (arm_task(s.robot.task)) {
+          body->SetAttribute("pos", mjcf_vec(s.robot.base_position).c_str());
+          body->SetAttribute("quat", mjcf_yaw_quat(s.robot.base_yaw).c_str());
+        }
+      }
+    }
+  }
+  if (robot_base.empty())
+    throw file_error(s.robot.model, 0, "robot.model has no named body in <worldbody>");
+  return robot_base;
+}
+
+// ---- binding the robot's parts in the compiled model ----
+
+// The robot's hinge and slide joints, each with the actuator that drives it.
+void bind_joints(const mjModel* m, const Scenario& s, RobotBinding* r) {
+  for (int j = 0; j < m->njnt; ++j) {
+    if (!in_subtree(m, m->jnt_bodyid[j], r->root_body)) continue;
+    const int type = m->jnt_type[j];
+    if (type != mjJNT_HINGE && type != mjJNT_SLIDE)
+      throw file_error(s.robot.model, 0, "robot.model: only hinge and slide joints are supported");
+    r->joints.push_back(j);
+    r->qpos.push_back(m->jnt_qposadr[j]);
+    r->dof.push_back(m->jnt_dofadr[j]);
+    const bool limited = m->jnt_limited[j];
+    r->range_lo.push_back(limited ? m->jnt_range[2 * j] : -std::numeric_limits<double>::infinity());
+    r->range_hi.push_back(limited ? m->jnt_range[2 * j + 1]
+                                  : std::numeric_limits<double>::infinity());
+    int act = -1;
+    for (int a = 0; a < m->nu; ++a)
+      if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == j) act = a;
+    if (act < 0)
+      throw file_error(s.path, 0,
+                       std::string("robot.model: joint '") + mj_id2name(m, mjOBJ_JOINT, j) +
+                           "' has no actuator (" + s.robot.model + ")");
+    r->actuators.push_back(act);
+  }
+  if (r->joints.empty())
+    throw file_error(s.path, 0,
+                     "robot.model: the robot has no actuated joints (" + s.robot.model + ")");
+}
+
+// The per-joint limits of the robot's <custom> numerics NAME/velocity_limit (optional) and
+// NAME/deceleration_limit (required), NAME the base body's name up to its first '/'.
+void read_limits(const mjModel* m, const Scenario& s, const std::string& robot_base,
+                 RobotBinding* r) {
+  r->velocity_limit.assign(r->joints.size(), std::numeric_limits<double>::infinity());
+  const std::string vl_name = robot_base.substr(0, robot_base.find('/')) + "/velocity_limit";
+  const int vl = mj_name2id(m, mjOBJ_NUMERIC, vl_name.c_str());
+  if (vl >= 0 && m->numeric_size[vl] == int(r->joints.size()))
+    for (size_t i = 0; i < r->joints.size(); ++i)
+      r->velocity_limit[i] = m->numeric_data[m->numeric_adr[vl] + int(i)];
+  // The braking model is what both safety rules charge: a robot without one cannot be judged.
+  const std::string dl_name = robot_base.substr(0, robot_base.find('/')) + "/deceleration_limit";
+  const int dl = mj_name2id(m, mjOBJ_NUMERIC, dl_name.c_str());
+  if (dl < 0 || m->numeric_size[dl] != int(r->joints.size()))
+    throw file_error(s.path, 0,
+                     "robot.model: needs <numeric name=\"" + dl_name +
+                         "\"> with one positive "
+                         "deceleration per joint (the braking model, docs/scenarios.md) (" +
+                         s.robot.model + ")");
+  for (size_t i = 0; i < r->joints.size(); ++i) {
+    r->deceleration_limit.push_back(m->numeric_data[m->numeric_adr[dl] + int(i)]);
+    if (!(r->deceleration_limit.back() > 0))
+      throw file_error(s.path, 0,
+                       "robot.model: " + dl_name + " must be positive (" + s.robot.model + ")");
+  }
+}
+
+// The robot's collision geoms, and what its task needs: the arm's tool site, or the crossing's
+// planar base.
+void bind_task_parts(const mjModel* m, const Scenario& s, RobotBinding* r) {
+  for (int g = 0; g < m->ngeom; ++g)
+    if (in_subtree(m, m->geom_bodyid[g], r->root_body) &&
+        (m->geom_contype[g] || m->geom_conaffinity[g]))
+      r->geoms.push_back(g);
+  if (arm_task(s.robot.task)) {
+    for (int i = 0; i < m->nsite; ++i) {
+      const std::string n = mj_id2name(m, mjOBJ_SITE, i) ? mj_id2name(m, mjOBJ_SITE, i) : "";
+      if (in_subtree(m, m->site_bodyid[i], r->root_body) && n.size() >= 4 &&
+          n.substr(n.size() - 4) == "tool")
+        r->tool_site = i;
+    }
+    if (r->tool_site < 0)
+      throw file_error(
+          s.path, 0,
+          "robot.model: the arm's tasks (handover, workcell) need a site named '<robot>/tool' (" +
+              s.robot.model + ")");
+    return;
+  }
+  bool planar = r->joints.size() == 3;
+  if (planar)
+    for (size_t i = 0; i < 3; ++i)
+      planar = planar && m->jnt_type[r->joints[i]] == (i < 2 ? mjJNT_SLIDE : mjJNT_HINGE) &&
+               m->actuator_gaintype[r->actuators[i]] == mjGAIN_FIXED;
+  if (!planar)
+    throw file_error(s.path, 0,
+                     "robot.model: the crossing task needs a planar base (slide x, slide y, "
+                     "hinge yaw, each with a velocity actuator) (" +
+                         s.robot.model + ")");
+}
+
 }  // namespace
 
 Clip place_clip(const Scenario& s, const Clip& clip) {
@@ -83,71 +255,17 @@ Clip place_clip(const Scenario& s, const Clip& clip) {
 
 Scene::Scene(const Scenario& s, const Clip& clip) {
   sim::install_mujoco_error_handler();
+  // The MJCF text: the humanoid's document, the robot merged in, the obstacles (static bodies
+  // that block the robot and the line of sight, not the human).
   tinyxml2::XMLDocument doc;
-  if (s.human.humanoid == "auto") {
-    prefix_ = "human/";
-    sim::HumanoidOptions ho;
-    ho.prefix = prefix_;
-    ho.model_name = "scenario " + s.name;
-    ho.scene = true;
-    const std::string xml = sim::humanoid_mjcf(clip.skeleton, ho);
-    doc.Parse(xml.c_str());
-  } else {
-    prefix_ = "";
-    const std::string xml = read_text(s.human.humanoid);
-    if (doc.Parse(xml.c_str()) != tinyxml2::XML_SUCCESS)
-      throw file_error(s.human.humanoid, doc.ErrorLineNum(),
-                       std::string("human.humanoid: ") + doc.ErrorStr());
-  }
-  tinyxml2::XMLElement* root = doc.FirstChildElement("mujoco");
-  if (!root) throw file_error(s.path, 0, "human.humanoid: not an MJCF document");
-  tinyxml2::XMLElement* option = child_or_new(root, "option");
-  option->SetAttribute("timestep", mjcf_number(s.timestep).c_str());
-  // Every human–robot geom pair within the proximity margin is a (mostly inactive) contact.
-  tinyxml2::XMLElement* size = child_or_new(root, "size");
-  size->SetAttribute("nconmax", "800");
-  size->SetAttribute("njmax", "600");
-  tinyxml2::XMLElement* worldbody = child_or_new(root, "worldbody");
-  for (tinyxml2::XMLElement* b = worldbody->FirstChildElement("body"); b;
-       b = b->NextSiblingElement("body"))
-    make_human_geoms_kinematic(b);
-
-  // The robot.
-  tinyxml2::XMLDocument rdoc;
-  const std::string rtext = read_text(s.robot.model);
-  if (rdoc.Parse(rtext.c_str()) != tinyxml2::XML_SUCCESS)
-    throw file_error(s.robot.model, rdoc.ErrorLineNum(),
-                     std::string("robot.model: ") + rdoc.ErrorStr());
-  tinyxml2::XMLElement* rroot = rdoc.FirstChildElement("mujoco");
-  if (!rroot) throw file_error(s.robot.model, 0, "robot.model: not an MJCF document");
-  std::string robot_base;
-  for (const char* section : {"default", "asset", "custom", "worldbody", "contact", "actuator"}) {
-    tinyxml2::XMLElement* src = rroot->FirstChildElement(section);
-    if (!src) continue;
-    tinyxml2::XMLElement* dst = child_or_new(root, section);
-    for (tinyxml2::XMLElement* c = src->FirstChildElement(); c; c = c->NextSiblingElement()) {
-      tinyxml2::XMLNode* copy = c->DeepClone(&doc);
-      dst->InsertEndChild(copy);
-      if (std::string(section) == "worldbody" && std::string(c->Name()) == "body" &&
-          robot_base.empty()) {
-        tinyxml2::XMLElement* body = copy->ToElement();
-        robot_base = body->Attribute("name") ? body->Attribute("name") : "";
-        if (arm_task(s.robot.task)) {
-          body->SetAttribute("pos", mjcf_vec(s.robot.base_position).c_str());
-          body->SetAttribute("quat", mjcf_yaw_quat(s.robot.base_yaw).c_str());
-        }
-      }
-    }
-  }
-  if (robot_base.empty())
-    throw file_error(s.robot.model, 0, "robot.model has no named body in <worldbody>");
-
-  // Obstacles: static bodies that block the robot and the line of sight, not the human.
+  prefix_ = load_human(s, clip, &doc);
+  tinyxml2::XMLElement* worldbody = prepare_scene(s, &doc);
+  const std::string robot_base = merge_robot(s, &doc);
   append_obstacles(&doc, worldbody, s.obstacles);
-
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
   xml_ = printer.CStr();
+
   try {
     model_ = sim::load_model_string(xml_, "scenario " + s.path);
   } catch (const Error& e) {
@@ -163,94 +281,18 @@ Scene::Scene(const Scenario& s, const Clip& clip) {
   joint_body_.resize(size_t(clip.num_joints()));
   for (int j = 0; j < clip.num_joints(); ++j) joint_body_[size_t(j)] = replay_->body_id(j);
 
-  // The robot's parts.
-  RobotBinding& r = robot_;
-  r.root_body = mj_name2id(m, mjOBJ_BODY, robot_base.c_str());
-  for (int j = 0; j < m->njnt; ++j) {
-    if (!is_robot_body(m->jnt_bodyid[j])) continue;
-    const int type = m->jnt_type[j];
-    if (type != mjJNT_HINGE && type != mjJNT_SLIDE)
-      throw file_error(s.robot.model, 0, "robot.model: only hinge and slide joints are supported");
-    r.joints.push_back(j);
-    r.qpos.push_back(m->jnt_qposadr[j]);
-    r.dof.push_back(m->jnt_dofadr[j]);
-    const bool limited = m->jnt_limited[j];
-    r.range_lo.push_back(limited ? m->jnt_range[2 * j] : -std::numeric_limits<double>::infinity());
-    r.range_hi.push_back(limited ? m->jnt_range[2 * j + 1]
-                                 : std::numeric_limits<double>::infinity());
-    int act = -1;
-    for (int a = 0; a < m->nu; ++a)
-      if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == j) act = a;
-    if (act < 0)
-      throw file_error(s.path, 0,
-                       std::string("robot.model: joint '") + mj_id2name(m, mjOBJ_JOINT, j) +
-                           "' has no actuator (" + s.robot.model + ")");
-    r.actuators.push_back(act);
-  }
-  if (r.joints.empty())
-    throw file_error(s.path, 0,
-                     "robot.model: the robot has no actuated joints (" + s.robot.model + ")");
-  r.velocity_limit.assign(r.joints.size(), std::numeric_limits<double>::infinity());
-  const std::string vl_name = robot_base.substr(0, robot_base.find('/')) + "/velocity_limit";
-  const int vl = mj_name2id(m, mjOBJ_NUMERIC, vl_name.c_str());
-  if (vl >= 0 && m->numeric_size[vl] == int(r.joints.size()))
-    for (size_t i = 0; i < r.joints.size(); ++i)
-      r.velocity_limit[i] = m->numeric_data[m->numeric_adr[vl] + int(i)];
-  // The braking model is what both safety rules charge: a robot without one cannot be judged.
-  const std::string dl_name = robot_base.substr(0, robot_base.find('/')) + "/deceleration_limit";
-  const int dl = mj_name2id(m, mjOBJ_NUMERIC, dl_name.c_str());
-  if (dl < 0 || m->numeric_size[dl] != int(r.joints.size()))
-    throw file_error(s.path, 0,
-                     "robot.model: needs <numeric name=\"" + dl_name +
-                         "\"> with one positive "
-                         "deceleration per joint (the braking model, docs/scenarios.md) (" +
-                         s.robot.model + ")");
-  for (size_t i = 0; i < r.joints.size(); ++i) {
-    r.deceleration_limit.push_back(m->numeric_data[m->numeric_adr[dl] + int(i)]);
-    if (!(r.deceleration_limit.back() > 0))
-      throw file_error(s.path, 0,
-                       "robot.model: " + dl_name + " must be positive (" + s.robot.model + ")");
-  }
-  for (int g = 0; g < m->ngeom; ++g)
-    if (is_robot_body(m->geom_bodyid[g]) && (m->geom_contype[g] || m->geom_conaffinity[g]))
-      r.geoms.push_back(g);
-  if (arm_task(s.robot.task)) {
-    for (int i = 0; i < m->nsite; ++i) {
-      const std::string n = mj_id2name(m, mjOBJ_SITE, i) ? mj_id2name(m, mjOBJ_SITE, i) : "";
-      if (is_robot_body(m->site_bodyid[i]) && n.size() >= 4 && n.substr(n.size() - 4) == "tool")
-        r.tool_site = i;
-    }
-    if (r.tool_site < 0)
-      throw file_error(
-          s.path, 0,
-          "robot.model: the arm's tasks (handover, workcell) need a site named '<robot>/tool' (" +
-              s.robot.model + ")");
-  } else {
-    bool planar = r.joints.size() == 3;
-    if (planar)
-      for (size_t i = 0; i < 3; ++i)
-        planar = planar && m->jnt_type[r.joints[i]] == (i < 2 ? mjJNT_SLIDE : mjJNT_HINGE) &&
-                 m->actuator_gaintype[r.actuators[i]] == mjGAIN_FIXED;
-    if (!planar)
-      throw file_error(s.path, 0,
-                       "robot.model: the crossing task needs a planar base (slide x, slide y, "
-                       "hinge yaw, each with a velocity actuator) (" +
-                           s.robot.model + ")");
-  }
+  robot_.root_body = mj_name2id(m, mjOBJ_BODY, robot_base.c_str());
+  bind_joints(m, s, &robot_);
+  read_limits(m, s, robot_base, &robot_);
+  bind_task_parts(m, s, &robot_);
 }
 
 bool Scene::is_human_body(int body) const {
-  const mjModel* m = model_.get();
-  for (int b = body; b > 0; b = m->body_parentid[b])
-    if (b == human_root_) return true;
-  return false;
+  return in_subtree(model_.get(), body, human_root_);
 }
 
 bool Scene::is_robot_body(int body) const {
-  const mjModel* m = model_.get();
-  for (int b = body; b > 0; b = m->body_parentid[b])
-    if (b == robot_.root_body) return true;
-  return false;
+  return in_subtree(model_.get(), body, robot_.root_body);
 }
 
 }  // namespace motron::scenarios

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "motron/scenarios/scene/mjcf_text.h"
 #include "motron/error.h"
 #include "motron/model/train_rng.h"
 #include "motron/scenarios/augment/augment.h"
+#include "motron/scenarios/scene/mjcf_text.h"
 #include "motron/sim/mjcf_humanoid.h"
 #include "motron/sim/mujoco_util.h"
 #include "motron/sim/replay.h"
@@ -90,18 +90,14 @@ void draw_sensor(const RandomSensors& rs, const Vec3d& centre, int block, int in
   }
 }
 
-// One draw of the item's mask (augment_mask draws again when it hides too much).
-VisibilityMask draw_mask(const AugmentSpec& spec, const Clip& clip, uint64_t seed,
-                         AugmentItem* item) {
-  VisibilityMask mask;
-  mask.reset(clip.num_frames(), clip.num_joints());
-  item->sensors.clear();
-  item->obstacles = spec.obstacles;
-  if (spec.occlusion.empty()) return mask;
-
-  // Draws first (sensors, obstacles), then the scene they need.
+// The visibility models of the spec's occlusion blocks, block b's randomness from stream
+// mix(seed, b). A block of random sensors has no model of its own: its sensors and their
+// obstacles are drawn into `item` here, and apply_random_sensors judges each frame by them.
+// Sets *line_of_sight when some block needs the scene.
+std::vector<std::unique_ptr<OcclusionModel>> make_models(const AugmentSpec& spec, const Clip& clip,
+                                                         uint64_t seed, AugmentItem* item,
+                                                         bool* line_of_sight) {
   const Vec3d centre = trajectory_centre(clip);
-  bool line_of_sight = false;
   std::vector<std::unique_ptr<OcclusionModel>> models(spec.occlusion.size());
   for (size_t b = 0; b < spec.occlusion.size(); ++b) {
     const AugmentOcclusion& a = spec.occlusion[b];
@@ -111,7 +107,7 @@ VisibilityMask draw_mask(const AugmentSpec& spec, const Clip& clip, uint64_t see
     } else if (a.model.type == "limbs") {
       models[b] = make_limb_occlusion(clip.skeleton, a.model.limbs);
     } else if (a.model.type == "line_of_sight") {
-      line_of_sight = true;
+      *line_of_sight = true;
       if (a.random_sensors) {
         TrainRng rng(stream);
         for (int i = 0; i < a.sensors.count; ++i)
@@ -124,83 +120,126 @@ VisibilityMask draw_mask(const AugmentSpec& spec, const Clip& clip, uint64_t see
                   "' is not a visibility model");
     }
   }
+  return models;
+}
 
+// The line-of-sight scene of an item: the clip's humanoid among the item's obstacles.
+struct SightScene {
   sim::ModelPtr model;
   sim::DataPtr data;
   std::unique_ptr<sim::HumanoidReplay> replay;
   std::vector<int> joint_body;
-  if (line_of_sight) {
-    model = compose_scene(clip, item->obstacles);
-    data.reset(mj_makeData(model.get()));
-    replay = std::make_unique<sim::HumanoidReplay>(model.get(), clip.skeleton, "human/");
-    for (int j = 0; j < clip.num_joints(); ++j) joint_body.push_back(replay->body_id(j));
-    replay->set_qpos(clip, 0, data.get());
-    mj_kinematics(model.get(), data.get());
-    for (const SensorPlacement& s : item->sensors) try {
-        check_sensor_clear(model.get(), data.get(), s.position, -1);
-      } catch (const Error& e) {
-        throw Error(spec.path + ": occlusion." + std::to_string(s.block) + ": " + e.what());
-      }
-    for (size_t b = 0; b < spec.occlusion.size(); ++b) {
-      const AugmentOcclusion& a = spec.occlusion[b];
-      if (a.model.type != "line_of_sight" || a.random_sensors) continue;
-      try {
-        check_sensor_clear(model.get(), data.get(), a.model.line_of_sight.position, -1);
-      } catch (const Error& e) {
-        throw Error(spec.path + ": occlusion." + std::to_string(b) + ".position: " + e.what());
-      }
+};
+
+// Composes the scene and, with the human at frame 0, refuses a sensor (drawn or fixed) that
+// stands inside a geom: its rays would start inside and see nothing.
+SightScene make_sight_scene(const AugmentSpec& spec, const Clip& clip, const AugmentItem& item) {
+  SightScene sc;
+  sc.model = compose_scene(clip, item.obstacles);
+  sc.data.reset(mj_makeData(sc.model.get()));
+  sc.replay = std::make_unique<sim::HumanoidReplay>(sc.model.get(), clip.skeleton, "human/");
+  for (int j = 0; j < clip.num_joints(); ++j) sc.joint_body.push_back(sc.replay->body_id(j));
+  sc.replay->set_qpos(clip, 0, sc.data.get());
+  mj_kinematics(sc.model.get(), sc.data.get());
+  for (const SensorPlacement& s : item.sensors) try {
+      check_sensor_clear(sc.model.get(), sc.data.get(), s.position, -1);
+    } catch (const Error& e) {
+      throw Error(spec.path + ": occlusion." + std::to_string(s.block) + ": " + e.what());
+    }
+  for (size_t b = 0; b < spec.occlusion.size(); ++b) {
+    const AugmentOcclusion& a = spec.occlusion[b];
+    if (a.model.type != "line_of_sight" || a.random_sensors) continue;
+    try {
+      check_sensor_clear(sc.model.get(), sc.data.get(), a.model.line_of_sight.position, -1);
+    } catch (const Error& e) {
+      throw Error(spec.path + ": occlusion." + std::to_string(b) + ".position: " + e.what());
     }
   }
+  return sc;
+}
 
+// The sensor context of frame f. With a scene (null: none), the humanoid is posed at the frame
+// and *joint_world holds its joints' world positions.
+SensorContext frame_context(const Clip& clip, int f, SightScene* sc,
+                            std::vector<Vec3d>* joint_world) {
   const double dt = 1.0 / clip.fps;
+  SensorContext ctx;
+  ctx.skeleton = &clip.skeleton;
+  ctx.step = f;
+  ctx.time_s = f * dt;
+  ctx.dt_s = dt;
+  if (!sc) return ctx;
+  sc->replay->set_qpos(clip, f, sc->data.get());
+  mj_kinematics(sc->model.get(), sc->data.get());
+  for (int j = 0; j < clip.num_joints(); ++j)
+    (*joint_world)[size_t(j)] = sc->replay->joint_position(sc->data.get(), j);
+  ctx.model = sc->model.get();
+  ctx.data = sc->data.get();
+  ctx.joint_world = joint_world;
+  ctx.joint_body = &sc->joint_body;
+  ctx.human_root_body = sc->replay->body_id(0);
+  return ctx;
+}
+
+// Frame f of the clip as an observation in which every joint is visible.
+void reset_observation(const Clip& clip, int f, double time_s, Observation* obs) {
+  obs->time_s = time_s;
+  obs->root_translation = clip.root_translation[size_t(f)];
+  obs->local.assign(clip.rotations.begin() + size_t(f) * clip.num_joints(),
+                    clip.rotations.begin() + size_t(f + 1) * clip.num_joints());
+  obs->visible.assign(size_t(clip.num_joints()), 1);
+  obs->dropped = false;
+}
+
+// Block `block` of random sensors on one frame. They track the human's root (a pan-tilt
+// sensor); a joint stays visible when at least one of the block's sensors sees it.
+void apply_random_sensors(const AugmentOcclusion& a, int block, const AugmentItem& item,
+                          const SensorContext& ctx, Observation* obs) {
+  std::vector<uint8_t> seen(obs->visible.size(), 0);
+  for (const SensorPlacement& s : item.sensors) {
+    if (s.block != block) continue;
+    LineOfSightParams p;
+    p.position = s.position;
+    p.look_at = (*ctx.joint_world)[0];
+    if ((p.look_at - p.position).norm() < 1e-9) p.look_at.z() += 1;
+    p.fov_deg = a.sensors.fov_deg;
+    p.range_m = a.sensors.range_m;
+    p.self_occlusion = a.sensors.self_occlusion;
+    Observation one = *obs;
+    make_line_of_sight(p)->apply(ctx, &one);
+    for (size_t j = 0; j < seen.size(); ++j) seen[j] |= one.visible[j];
+  }
+  for (size_t j = 0; j < seen.size(); ++j) obs->visible[j] &= seen[j];
+}
+
+// One draw of the item's mask (augment_mask draws again when it hides too much).
+VisibilityMask draw_mask(const AugmentSpec& spec, const Clip& clip, uint64_t seed,
+                         AugmentItem* item) {
+  VisibilityMask mask;
+  mask.reset(clip.num_frames(), clip.num_joints());
+  item->sensors.clear();
+  item->obstacles = spec.obstacles;
+  if (spec.occlusion.empty()) return mask;
+
+  // Draws first (sensors, obstacles), then the scene they need.
+  bool line_of_sight = false;
+  const std::vector<std::unique_ptr<OcclusionModel>> models =
+      make_models(spec, clip, seed, item, &line_of_sight);
+  SightScene scene;
+  if (line_of_sight) scene = make_sight_scene(spec, clip, *item);
+
   std::vector<Vec3d> joint_world(size_t(clip.num_joints()));
   Observation obs;
   for (int f = 0; f < clip.num_frames(); ++f) {
-    SensorContext ctx;
-    ctx.skeleton = &clip.skeleton;
-    ctx.step = f;
-    ctx.time_s = f * dt;
-    ctx.dt_s = dt;
-    if (line_of_sight) {
-      replay->set_qpos(clip, f, data.get());
-      mj_kinematics(model.get(), data.get());
-      for (int j = 0; j < clip.num_joints(); ++j)
-        joint_world[size_t(j)] = replay->joint_position(data.get(), j);
-      ctx.model = model.get();
-      ctx.data = data.get();
-      ctx.joint_world = &joint_world;
-      ctx.joint_body = &joint_body;
-      ctx.human_root_body = replay->body_id(0);
-    }
-    obs.time_s = ctx.time_s;
-    obs.root_translation = clip.root_translation[size_t(f)];
-    obs.local.assign(clip.rotations.begin() + size_t(f) * clip.num_joints(),
-                     clip.rotations.begin() + size_t(f + 1) * clip.num_joints());
-    obs.visible.assign(size_t(clip.num_joints()), 1);
-    obs.dropped = false;
+    const SensorContext ctx =
+        frame_context(clip, f, line_of_sight ? &scene : nullptr, &joint_world);
+    reset_observation(clip, f, ctx.time_s, &obs);
     for (size_t b = 0; b < spec.occlusion.size(); ++b) {
       const AugmentOcclusion& a = spec.occlusion[b];
-      if (!a.random_sensors) {
+      if (a.random_sensors)
+        apply_random_sensors(a, int(b), *item, ctx, &obs);
+      else
         models[b]->apply(ctx, &obs);
-        continue;
-      }
-      // Random sensors track the human's root (a pan-tilt sensor); a joint stays visible when
-      // at least one of the block's sensors sees it.
-      std::vector<uint8_t> seen(obs.visible.size(), 0);
-      for (const SensorPlacement& s : item->sensors) {
-        if (s.block != int(b)) continue;
-        LineOfSightParams p;
-        p.position = s.position;
-        p.look_at = joint_world[0];
-        if ((p.look_at - p.position).norm() < 1e-9) p.look_at.z() += 1;
-        p.fov_deg = a.sensors.fov_deg;
-        p.range_m = a.sensors.range_m;
-        p.self_occlusion = a.sensors.self_occlusion;
-        Observation one = obs;
-        make_line_of_sight(p)->apply(ctx, &one);
-        for (size_t j = 0; j < seen.size(); ++j) seen[j] |= one.visible[j];
-      }
-      for (size_t j = 0; j < seen.size(); ++j) obs.visible[j] &= seen[j];
     }
     for (int j = 0; j < clip.num_joints(); ++j) mask.at(f, j) = obs.visible[size_t(j)];
   }

@@ -12,10 +12,10 @@
 #include <sstream>
 
 #include "motron/atomic_file.h"
+#include "motron/config/yaml_fields.h"
 #include "motron/error.h"
 #include "motron/model/checkpoint.h"
 #include "motron/scenarios/scenario/scenario_yaml.h"
-#include "motron/config/yaml_fields.h"
 
 namespace motron::scenarios {
 
@@ -201,6 +201,118 @@ std::string default_field(const Study& st, const std::string& contains, bool pre
   return "";
 }
 
+// The study file's top-level keys: all known (the nested ones are checked as they are read).
+void check_study_keys(const YAML::Node& root, const std::string& path) {
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (k != "name" && k != "base" && k != "overrides" && k != "grid" && k != "zip" &&
+        k != "seeds" && k != "report")
+      throw Error(loc(path, yaml_line(it->first)) + ": " + k +
+                  " is not a known field (known here: base, grid, name, overrides, report, seeds, "
+                  "zip)");
+  }
+}
+
+// The fixed overrides into st->fixed, with their lines for messages.
+void read_fixed(YamlFields& f, Study* st, std::vector<FieldLoc>* locs) {
+  YAML::Node ov = f.map("overrides").node();
+  if (!ov.IsMap()) return;
+  for (auto it = ov.begin(); it != ov.end(); ++it) {
+    st->fixed.push_back(it->first.Scalar() + "=" + flow_text(it->second));
+    locs->push_back({it->first.Scalar(), "overrides." + it->first.Scalar(), yaml_line(it->first)});
+  }
+}
+
+// The swept fields into st->fields, in column order; a field set twice (fixed and swept, or
+// swept twice) is refused, naming both places.
+void add_swept_fields(const std::vector<Dim>& dims, const std::string& path,
+                      std::vector<FieldLoc>* locs, Study* st) {
+  for (const Dim& d : dims)
+    for (size_t k = 0; k < d.keys.size(); ++k) {
+      for (const FieldLoc& l : *locs)
+        if (l.key == d.keys[k])
+          throw Error(loc(path, d.lines[k]) + ": " + d.where[k] + ": " + d.keys[k] +
+                      " is already set by " + l.where + " (line " + std::to_string(l.line) + ")");
+      locs->push_back({d.keys[k], d.where[k], d.lines[k]});
+      st->fields.push_back(d.keys[k]);
+    }
+}
+
+// Run i of the full product (last dimension fastest): its values, overrides and id.
+StudyRun expand_run(size_t i, size_t total, const std::vector<Dim>& dims, const Study& st) {
+  StudyRun r;
+  r.index = int(i);
+  r.overrides = st.fixed;
+  size_t rest = i;
+  std::vector<size_t> pick(dims.size());
+  for (size_t d = dims.size(); d-- > 0;) {
+    pick[d] = rest % dims[d].size();
+    rest /= dims[d].size();
+  }
+  for (size_t d = 0; d < dims.size(); ++d)
+    for (size_t k = 0; k < dims[d].keys.size(); ++k) {
+      r.values.push_back(dims[d].values[k][pick[d]]);
+      r.overrides.push_back(dims[d].keys[k] + "=" + dims[d].values[k][pick[d]]);
+    }
+  r.id = run_id(int(i), int(total), r.values);
+  return r;
+}
+
+// `file` among the inputs, absolute, once (first use first).
+void add_input(const std::string& file, std::vector<std::string>* inputs) {
+  const std::string p = fs::absolute(file).lexically_normal().string();
+  if (std::find(inputs->begin(), inputs->end(), p) == inputs->end()) inputs->push_back(p);
+}
+
+// Reads run r's scenario (the base with the run's overrides): its forecaster, rule, task and
+// seed, and the files it reads into *inputs. A scenario error is rethrown at the study field it
+// names (blame), else at the run.
+void describe_run(const YAML::Node& base, const Study& st, const std::vector<FieldLoc>& locs,
+                  StudyRun* r, std::vector<std::string>* inputs) {
+  try {
+    YAML::Node tree = YAML::Clone(base);
+    const std::set<std::string> keys = apply_overrides(tree, r->overrides);
+    const Scenario s = parse_scenario(tree, st.base_path, keys);
+    r->forecaster = forecaster_name(s.forecaster.kind);
+    // Motron's two occluded-input conventions are different forecasters in the report.
+    if (s.forecaster.kind == ForecasterKind::kMotron &&
+        s.forecaster.occluded_input == OccludedInput::kHoldLastVisible)
+      r->forecaster += " (last seen)";
+    r->safety = safety_rule_name(s.safety.rule);
+    r->task = task_name(s.robot.task);
+    r->seed = s.seed;
+    add_input(s.human.clip, inputs);
+    for (const ClipSegmentSpec& g : s.human.sequence) add_input(g.clip, inputs);
+    if (s.human.humanoid != "auto") add_input(s.human.humanoid, inputs);
+    add_input(s.robot.model, inputs);
+    if (s.forecaster.kind == ForecasterKind::kMotron) add_input(s.forecaster.checkpoint, inputs);
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    const FieldLoc* b = blame(locs, msg);
+    std::string value;
+    for (size_t k = 0; b && k < st.fields.size(); ++k)
+      if (st.fields[k] == b->key) value = " = " + r->values[k];
+    if (b)
+      throw Error(loc(st.path, b->line) + ": " + b->where + value + " (run " + r->id + "): " + msg);
+    throw Error(st.path + ": run " + r->id + ": " + msg);
+  }
+}
+
+// The report's fields: defaults from the swept fields, then (when the study has a report
+// mapping) every named field checked against them.
+void finish_report(YamlFields& f, size_t total, Study* st) {
+  if (st->report.occlusion.empty()) st->report.occlusion = default_field(*st, "occlusion", false);
+  if (st->report.clip.empty()) st->report.clip = default_field(*st, "human.", true);
+  if (!f.has("report")) return;
+  check_report_field(f, *st, "occlusion", st->report.occlusion);
+  check_report_field(f, *st, "clip", st->report.clip);
+  check_report_field(f, *st, "family", st->report.family);
+  check_report_field(f, *st, "pareto", st->report.pareto);
+  if (st->report.video_run >= int(total))
+    throw Error(f.where("report") + ".video_run must be below the number of runs (" +
+                std::to_string(total) + ")");
+}
+
 }  // namespace
 
 std::string csv_cell(const std::string& s) {
@@ -212,14 +324,7 @@ std::string csv_cell(const std::string& s) {
 
 Study load_study(const std::string& path) {
   YAML::Node root = load_yaml_file(path);
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    if (k != "name" && k != "base" && k != "overrides" && k != "grid" && k != "zip" &&
-        k != "seeds" && k != "report")
-      throw Error(loc(path, yaml_line(it->first)) + ": " + k +
-                  " is not a known field (known here: base, grid, name, overrides, report, seeds, "
-                  "zip)");
-  }
+  check_study_keys(root, path);
   YamlFields f(root, path, "");
   Study st;
   st.path = path;
@@ -232,92 +337,24 @@ Study load_study(const std::string& path) {
 
   // Fixed overrides and the swept fields, with their lines for messages.
   std::vector<FieldLoc> locs;
-  YAML::Node ov = f.map("overrides").node();
-  if (ov.IsMap())
-    for (auto it = ov.begin(); it != ov.end(); ++it) {
-      st.fixed.push_back(it->first.Scalar() + "=" + flow_text(it->second));
-      locs.push_back({it->first.Scalar(), "overrides." + it->first.Scalar(), yaml_line(it->first)});
-    }
-  std::vector<Dim> dims = read_dims(f, path);
+  read_fixed(f, &st, &locs);
+  const std::vector<Dim> dims = read_dims(f, path);
   if (f.has("report")) read_report(f.map("report"), &st.report);
+  add_swept_fields(dims, path, &locs, &st);
 
-  for (const Dim& d : dims)
-    for (size_t k = 0; k < d.keys.size(); ++k) {
-      for (const FieldLoc& l : locs)
-        if (l.key == d.keys[k])
-          throw Error(loc(path, d.lines[k]) + ": " + d.where[k] + ": " + d.keys[k] +
-                      " is already set by " + l.where + " (line " + std::to_string(l.line) + ")");
-      locs.push_back({d.keys[k], d.where[k], d.lines[k]});
-      st.fields.push_back(d.keys[k]);
-    }
-
-  // The full product, last dimension fastest.
+  // The full product, each run's scenario read to know what it runs and reads.
   size_t total = 1;
   for (const Dim& d : dims) total *= d.size();
   if (total > 1000000) throw Error(path + ": the study expands to more than a million runs");
   const YAML::Node base = load_yaml_file(st.base_path);
   std::vector<std::string> inputs;  // the files the runs read, first use first
-  const auto uses = [&inputs](const std::string& file) {
-    const std::string p = fs::absolute(file).lexically_normal().string();
-    if (std::find(inputs.begin(), inputs.end(), p) == inputs.end()) inputs.push_back(p);
-  };
   for (size_t i = 0; i < total; ++i) {
-    StudyRun r;
-    r.index = int(i);
-    r.overrides = st.fixed;
-    size_t rest = i;
-    std::vector<size_t> pick(dims.size());
-    for (size_t d = dims.size(); d-- > 0;) {
-      pick[d] = rest % dims[d].size();
-      rest /= dims[d].size();
-    }
-    for (size_t d = 0; d < dims.size(); ++d)
-      for (size_t k = 0; k < dims[d].keys.size(); ++k) {
-        r.values.push_back(dims[d].values[k][pick[d]]);
-        r.overrides.push_back(dims[d].keys[k] + "=" + dims[d].values[k][pick[d]]);
-      }
-    r.id = run_id(int(i), int(total), r.values);
-    try {
-      YAML::Node tree = YAML::Clone(base);
-      const std::set<std::string> keys = apply_overrides(tree, r.overrides);
-      const Scenario s = parse_scenario(tree, st.base_path, keys);
-      r.forecaster = forecaster_name(s.forecaster.kind);
-      // Motron's two occluded-input conventions are different forecasters in the report.
-      if (s.forecaster.kind == ForecasterKind::kMotron &&
-          s.forecaster.occluded_input == OccludedInput::kHoldLastVisible)
-        r.forecaster += " (last seen)";
-      r.safety = safety_rule_name(s.safety.rule);
-      r.task = task_name(s.robot.task);
-      r.seed = s.seed;
-      uses(s.human.clip);
-      for (const ClipSegmentSpec& g : s.human.sequence) uses(g.clip);
-      if (s.human.humanoid != "auto") uses(s.human.humanoid);
-      uses(s.robot.model);
-      if (s.forecaster.kind == ForecasterKind::kMotron) uses(s.forecaster.checkpoint);
-    } catch (const Error& e) {
-      const std::string msg = e.what();
-      const FieldLoc* b = blame(locs, msg);
-      std::string value;
-      for (size_t k = 0; b && k < st.fields.size(); ++k)
-        if (st.fields[k] == b->key) value = " = " + r.values[k];
-      if (b)
-        throw Error(loc(path, b->line) + ": " + b->where + value + " (run " + r.id + "): " + msg);
-      throw Error(path + ": run " + r.id + ": " + msg);
-    }
+    StudyRun r = expand_run(i, total, dims, st);
+    describe_run(base, st, locs, &r, &inputs);
     st.runs.push_back(std::move(r));
   }
 
-  if (st.report.occlusion.empty()) st.report.occlusion = default_field(st, "occlusion", false);
-  if (st.report.clip.empty()) st.report.clip = default_field(st, "human.", true);
-  if (f.has("report")) {
-    check_report_field(f, st, "occlusion", st.report.occlusion);
-    check_report_field(f, st, "clip", st.report.clip);
-    check_report_field(f, st, "family", st.report.family);
-    check_report_field(f, st, "pareto", st.report.pareto);
-    if (st.report.video_run >= int(total))
-      throw Error(f.where("report") + ".video_run must be below the number of runs (" +
-                  std::to_string(total) + ")");
-  }
+  finish_report(f, total, &st);
   f.finish();
   for (const std::string& p : inputs) st.inputs.push_back(fingerprint_file(p));
   return st;

@@ -118,35 +118,10 @@ bool is_augmented_set(const fs::path& dir) {
   return fs::is_regular_file(dir / "augment.yaml", ec);
 }
 
-}  // namespace
-
-AugmentFormat parse_augment_format(const std::string& name) {
-  if (name == "mclip") return AugmentFormat::kMclip;
-  if (name == "npz") return AugmentFormat::kNpz;
-  if (name == "bvh") return AugmentFormat::kBvh;
-  throw Error("augment: --format must be mclip, npz or bvh, not '" + name + "'");
-}
-
-const char* to_string(AugmentFormat format) {
-  switch (format) {
-    case AugmentFormat::kNpz: return "npz";
-    case AugmentFormat::kBvh: return "bvh";
-    case AugmentFormat::kMclip: break;
-  }
-  return "mclip";
-}
-
-Clip augment_transform(const Clip& clip, bool mirror, double scale, double yaw) {
-  Clip c = mirror ? mirror_clip(clip) : clip;
-  if (std::abs(scale - 1.0) > 1e-12) c = time_scale(c, 1.0 / scale);
-  if (yaw != 0) c = rotate_about_vertical(c, yaw, Vec3d::Zero());
-  return c;
-}
-
-AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& out_dir,
-                                  std::ostream* log) {
-  // "DIR/" names DIR: without the trailing separator its filename() is the folder's own name,
-  // which the temporary and the swap below are built from.
+// DIR as the folder to write: "DIR/" names DIR (without the trailing separator its
+// filename() is the folder's own name, which the temporary and the swap are built from). Refuses
+// a name that is no folder's and a folder that is neither empty nor an augmented set.
+fs::path checked_destination(const std::string& out_dir) {
   fs::path out = fs::path(out_dir).lexically_normal();
   if (out.filename().empty()) out = out.parent_path();
   if (out.empty() || out.filename() == "." || out.filename() == "..")
@@ -157,91 +132,114 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
     throw file_error(out_dir, 0,
                      "exists and is neither empty nor an augmented set (no augment.yaml): "
                      "refusing to replace it");
-  // Every source is read before anything is written.
-  const std::vector<std::string> files = sim::list_clip_files(spec.sources, spec.exclude);
-  if (files.empty()) throw file_error(spec.path, 0, "sources hold no clip file");
-  std::vector<Clip> clips;
-  for (const std::string& f : files) clips.push_back(sim::import_clip(f));
+  return out;
+}
 
-  // Written under a temporary name beside the destination, then renamed into place.
-  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  fs::create_directories(parent, ec);
-  const fs::path tmp = parent / (out.filename().string() + ".partial-" + std::to_string(getpid()));
-  fs::remove_all(tmp, ec);
+// What the set's random stream drew for one item.
+struct ItemDraw {
+  int copy = 0;
+  bool mirrored = false;
+  double yaw_deg = 0, time_scale = 1;
+  uint64_t seed = 0;  // the item's mask stream
+};
 
+// Item number `index` of the set: the transformed clip and its mask written under `tmp`.
+AugmentItem write_item(const AugmentSpec& spec, const Clip& source, const std::string& file,
+                       const ItemDraw& d, size_t index, const fs::path& tmp) {
+  AugmentItem it;
+  char id[16];
+  std::snprintf(id, sizeof id, "%05zu", index);
+  it.id = id;
+  it.source = file;
+  it.copy = d.copy;
+  it.mirrored = d.mirrored;
+  it.yaw_deg = d.yaw_deg;
+  it.time_scale = d.time_scale;
+  Clip clip = augment_transform(source, it.mirrored, d.time_scale, d.yaw_deg * kDeg);
+  clip.source = it.source;
+  it.frames = clip.num_frames();
+  it.fps = clip.fps;
+  const VisibilityMask mask = augment_mask(spec, clip, d.seed, &it);
+  it.has_mask = !spec.occlusion.empty();
+  const std::string clip_path = (tmp / clip_file(spec.format, it.id)).string();
+  switch (spec.format) {
+    case AugmentFormat::kMclip:
+      save_clip(clip, clip_path);
+      break;
+    case AugmentFormat::kNpz:
+      sim::save_clip_npz(clip, it.has_mask ? &mask : nullptr, clip_path);
+      break;
+    case AugmentFormat::kBvh:
+      sim::save_bvh(clip, clip_path);
+      break;
+  }
+  if (it.has_mask) {
+    it.occluded_fraction = mask_occluded_fraction(mask, clip.skeleton);
+    // An .npz holds its mask; the other formats write it beside the clip.
+    if (spec.format != AugmentFormat::kNpz)
+      write_file_atomically((tmp / mask_file(spec.format, it.id)).string(),
+                            format_mask_csv(mask, clip.fps));
+  }
+  return it;
+}
+
+// The progress line of an item.
+void log_item(std::ostream& log, const AugmentItem& it) {
+  log << "augment " << it.id << ": " << fs::path(it.source).filename().string()
+      << (it.mirrored ? " mirrored" : "") << ", yaw " << fixed(it.yaw_deg, 1) << " deg, time x"
+      << fixed(it.time_scale, 3) << ", " << it.frames << " frames"
+      << (it.has_mask
+              ? ", occluded " + fixed(100 * it.occluded_fraction, 1) + " %" +
+                    (it.redraws ? " (mask drawn " + std::to_string(it.redraws + 1) + " times)" : "")
+              : "")
+      << std::endl;
+}
+
+// Every item of the set and its manifest, written into the folder `tmp`.
+AugmentResult write_items(const AugmentSpec& spec, const std::vector<std::string>& files,
+                          const std::vector<Clip>& clips, const fs::path& tmp, std::ostream* log) {
+  std::error_code ec;
+  if (!fs::create_directories(tmp / "clips", ec) && ec)
+    throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
+  const bool mask_csv = !spec.occlusion.empty() && spec.format != AugmentFormat::kNpz;
+  if (mask_csv && !fs::create_directories(tmp / "masks", ec) && ec)
+    throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
   AugmentResult r;
   double fraction_sum = 0;
   int masked = 0;
-  try {
-    if (!fs::create_directories(tmp / "clips", ec) && ec)
-      throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
-    const bool mask_csv = !spec.occlusion.empty() && spec.format != AugmentFormat::kNpz;
-    if (mask_csv && !fs::create_directories(tmp / "masks", ec) && ec)
-      throw file_error(tmp.string(), 0, "cannot create the temporary folder: " + ec.message());
-    TrainRng rng(spec.seed);
-    for (size_t s = 0; s < clips.size(); ++s) {
-      for (int c = 0; c < spec.copies; ++c) {
-        // The transform draws of a copy, then one item per variant (plain, mirrored).
-        const double yaw_deg =
-            spec.yaw_deg.lo + (spec.yaw_deg.hi - spec.yaw_deg.lo) * rng.uniform01();
-        const double scale =
-            spec.time_scale.lo + (spec.time_scale.hi - spec.time_scale.lo) * rng.uniform01();
-        for (int m = 0; m < (spec.mirror ? 2 : 1); ++m) {
-          const uint64_t item_seed = rng.next_u64();
-          AugmentItem it;
-          char id[16];
-          std::snprintf(id, sizeof id, "%05zu", r.items.size());
-          it.id = id;
-          it.source = files[s];
-          it.copy = c;
-          it.mirrored = m == 1;
-          it.yaw_deg = yaw_deg;
-          it.time_scale = scale;
-          Clip clip = augment_transform(clips[s], it.mirrored, scale, yaw_deg * kDeg);
-          clip.source = it.source;
-          it.frames = clip.num_frames();
-          it.fps = clip.fps;
-          const VisibilityMask mask = augment_mask(spec, clip, item_seed, &it);
-          it.has_mask = !spec.occlusion.empty();
-          const std::string clip_path = (tmp / clip_file(spec.format, it.id)).string();
-          switch (spec.format) {
-            case AugmentFormat::kMclip: save_clip(clip, clip_path); break;
-            case AugmentFormat::kNpz:
-              sim::save_clip_npz(clip, it.has_mask ? &mask : nullptr, clip_path);
-              break;
-            case AugmentFormat::kBvh: sim::save_bvh(clip, clip_path); break;
-          }
-          if (it.has_mask) {
-            it.occluded_fraction = mask_occluded_fraction(mask, clip.skeleton);
-            fraction_sum += it.occluded_fraction;
-            ++masked;
-            if (mask_csv)
-              write_file_atomically((tmp / mask_file(spec.format, it.id)).string(),
-                                    format_mask_csv(mask, clip.fps));
-          }
-          r.frames += it.frames;
-          if (log)
-            *log << "augment " << it.id << ": " << fs::path(it.source).filename().string()
-                 << (it.mirrored ? " mirrored" : "") << ", yaw " << fixed(yaw_deg, 1)
-                 << " deg, time x" << fixed(scale, 3) << ", " << it.frames << " frames"
-                 << (it.has_mask ? ", occluded " + fixed(100 * it.occluded_fraction, 1) + " %" +
-                                       (it.redraws ? " (mask drawn " +
-                                                         std::to_string(it.redraws + 1) + " times)"
-                                                   : "")
-                                 : "")
-                 << std::endl;
-          r.items.push_back(it);
+  TrainRng rng(spec.seed);
+  for (size_t s = 0; s < clips.size(); ++s) {
+    for (int c = 0; c < spec.copies; ++c) {
+      // The transform draws of a copy, then one item per variant (plain, mirrored).
+      ItemDraw d;
+      d.copy = c;
+      d.yaw_deg = spec.yaw_deg.lo + (spec.yaw_deg.hi - spec.yaw_deg.lo) * rng.uniform01();
+      d.time_scale =
+          spec.time_scale.lo + (spec.time_scale.hi - spec.time_scale.lo) * rng.uniform01();
+      for (int m = 0; m < (spec.mirror ? 2 : 1); ++m) {
+        d.mirrored = m == 1;
+        d.seed = rng.next_u64();
+        AugmentItem it = write_item(spec, clips[s], files[s], d, r.items.size(), tmp);
+        if (it.has_mask) {
+          fraction_sum += it.occluded_fraction;
+          ++masked;
         }
+        r.frames += it.frames;
+        if (log) log_item(*log, it);
+        r.items.push_back(std::move(it));
       }
     }
-    r.occluded_fraction = masked ? fraction_sum / masked : 0.0;
-    write_file_atomically((tmp / "augment.yaml").string(), manifest_text(spec, r));
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
   }
-  // Swap into place: an old set is moved aside first and removed after the rename; if the
-  // second rename fails, the old set is put back, so DIR is either the old or the new set.
+  r.occluded_fraction = masked ? fraction_sum / masked : 0.0;
+  write_file_atomically((tmp / "augment.yaml").string(), manifest_text(spec, r));
+  return r;
+}
+
+// Swaps the finished set `tmp` into place at `out`: an old set is moved aside first and
+// removed after the rename; if the second rename fails, the old set is put back, so `out` is
+// either the old or the new set.
+void swap_into_place(const fs::path& tmp, const fs::path& out, const fs::path& parent) {
+  std::error_code ec;
   const fs::path old = parent / (out.filename().string() + ".old-" + std::to_string(getpid()));
   const bool had_old = fs::exists(out, ec);
   if (had_old) {
@@ -260,6 +258,59 @@ AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& ou
     throw file_error(out.string(), 0, "cannot move the new set into place: " + why);
   }
   fs::remove_all(old, ec);
+}
+
+}  // namespace
+
+AugmentFormat parse_augment_format(const std::string& name) {
+  if (name == "mclip") return AugmentFormat::kMclip;
+  if (name == "npz") return AugmentFormat::kNpz;
+  if (name == "bvh") return AugmentFormat::kBvh;
+  throw Error("augment: --format must be mclip, npz or bvh, not '" + name + "'");
+}
+
+const char* to_string(AugmentFormat format) {
+  switch (format) {
+    case AugmentFormat::kNpz:
+      return "npz";
+    case AugmentFormat::kBvh:
+      return "bvh";
+    case AugmentFormat::kMclip:
+      break;
+  }
+  return "mclip";
+}
+
+Clip augment_transform(const Clip& clip, bool mirror, double scale, double yaw) {
+  Clip c = mirror ? mirror_clip(clip) : clip;
+  if (std::abs(scale - 1.0) > 1e-12) c = time_scale(c, 1.0 / scale);
+  if (yaw != 0) c = rotate_about_vertical(c, yaw, Vec3d::Zero());
+  return c;
+}
+
+AugmentResult write_augmented_set(const AugmentSpec& spec, const std::string& out_dir,
+                                  std::ostream* log) {
+  const fs::path out = checked_destination(out_dir);
+  // Every source is read before anything is written.
+  const std::vector<std::string> files = sim::list_clip_files(spec.sources, spec.exclude);
+  if (files.empty()) throw file_error(spec.path, 0, "sources hold no clip file");
+  std::vector<Clip> clips;
+  for (const std::string& f : files) clips.push_back(sim::import_clip(f));
+
+  // Written under a temporary name beside the destination, then renamed into place.
+  std::error_code ec;
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  fs::create_directories(parent, ec);
+  const fs::path tmp = parent / (out.filename().string() + ".partial-" + std::to_string(getpid()));
+  fs::remove_all(tmp, ec);
+  AugmentResult r;
+  try {
+    r = write_items(spec, files, clips, tmp, log);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  swap_into_place(tmp, out, parent);
   return r;
 }
 

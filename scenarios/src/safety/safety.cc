@@ -270,11 +270,8 @@ double SafetyLayer::trajectory_risk(const SafetyQuery& q, const TaskController& 
 
 SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskController& task) {
   prepared_.valid = false;
-  const HumanBelief& b = *q.belief;
-  const int J = skel_.num_joints();
-  const double vh = spec_.human_speed;
   SafetyDecision out;
-  if (!b.any()) {
+  if (!q.belief->any()) {
     // Not a protective stop to hold: the robot simply has nothing to judge yet.
     out.basis = SafetyBasis::kNothingSeen;
     out.risk = 1;
@@ -283,16 +280,32 @@ SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskContro
     return out;
   }
   // The futures: forecast samples (a deterministic forecast is one), or the reachable set.
-  bool reachable = false;
-  const int futures = prepare_futures(q, &reachable);
-  out.basis = reachable ? SafetyBasis::kReachableSet : SafetyBasis::kForecast;
-  // The present: the robot where it is commanded now, every joint at its last sighting.
-  // Without a forecast an occluded joint may be anywhere it could have reached since (or within
-  // the bone lengths of a joint seen now, HumanBelief::extra_m). With one, where it went is the
-  // forecaster's to say: its samples hold the occluded joints from the observed present on (a
-  // model that knows what it did not see widens them), so the present check takes each joint
-  // where it was itself last seen, adding no bound of its own, which would judge every
-  // forecaster by the same worst case.
+  Judging j;
+  j.q = &q;
+  j.task = &task;
+  j.futures = prepare_futures(q, &j.reachable);
+  out.basis = j.reachable ? SafetyBasis::kReachableSet : SafetyBasis::kForecast;
+  double clear_now = 0;
+  const bool inside = present_inside(q, task, j.reachable, &clear_now);
+  violated_.resize(size_t(j.futures));
+  j.give_up = int(std::floor(spec_.stop_risk * j.futures + 1e-9));
+  j.dt = task.control_period();
+  j.top = std::min(spec_.candidates.front(), q.max_scale);
+  check_separation_ = spec_.separation_m;
+  return inside ? judge_inside(j, clear_now, out) : judge_candidates(j, out);
+}
+
+bool SafetyLayer::present_inside(const SafetyQuery& q, const TaskController& task, bool reachable,
+                                 double* clear_now) {
+  const HumanBelief& b = *q.belief;
+  const int J = skel_.num_joints();
+  const double vh = spec_.human_speed;
+  // Every joint at its last sighting. Without a forecast an occluded joint may be anywhere it
+  // could have reached since (or within the bone lengths of a joint seen now,
+  // HumanBelief::extra_m). With one, where it went is the forecaster's to say: its samples hold
+  // the occluded joints from the observed present on (a model that knows what it did not see
+  // widens them), so the present check takes each joint where it was itself last seen, adding no
+  // bound of its own, which would judge every forecaster by the same worst case.
   present_pos_ = b.position;
   present_radius_.assign(size_t(J), 0.0);
   const bool own_sightings = !reachable && b.sighting.size() == size_t(J);
@@ -308,47 +321,60 @@ SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskContro
   task.place(task.state().q.data(), scratch_);
   const bool inside =
       any_within(scratch_, present_pos_.data(), present_radius_.data(), spec_.separation_m);
-  // The person's clearance now, for a retreat (below).
-  const double clear_now =
+  // The person's clearance now, for a retreat (judge_inside).
+  *clear_now =
       std::min(spec_.separation_m, clearance(scratch_, present_pos_, &present_radius_, nullptr));
-  violated_.resize(size_t(futures));
-  const int give_up = int(std::floor(spec_.stop_risk * futures + 1e-9));
-  const double dt = task.control_period();
-  const double top = std::min(spec_.candidates.front(), q.max_scale);
-  check_separation_ = spec_.separation_m;
-  // Retreat: the task's evasive motion (retract, back out) when it keeps every future at least
-  // as far as the person is now, although closer than the separation (someone walked into the
-  // robot's separation, or nothing else is verified). Braking there would hold the robot in
-  // place while the person comes on; moving away never closes the gap. Project decision
-  // (docs/scenarios.md, "Safety rules"): ISO/TS 15066 speed and separation monitoring asks for
-  // a protective stop, and says nothing of motion away from the person.
-  auto retreat_risk = [&]() {
-    if (top <= 0) return 2.0;
-    check_separation_ = std::max(0.0, clear_now - kRetreatSlack);
-    const double r = trajectory_risk(task, top, spec_.horizon_s + dt, Motion::kEvade, futures,
-                                     reachable, give_up);
-    check_separation_ = spec_.separation_m;
-    return r;
-  };
-  if (inside) {
-    out.basis = SafetyBasis::kPresent;
-    const double r = retreat_risk();
-    if (r <= spec_.stop_risk) {
-      out.candidate = Candidate::kRetreat;
-      out.scale = top;
-      out.motion = Motion::kEvade;
-      out.risk = r;
-      stop_until_ = -1;
-      follow_ = Candidate::kBrake;
-      return out;
-    }
-    out.risk = 1;
-    return hold_stop(q.t, out);
-  }
+  return inside;
+}
 
+// Retreat: the task's evasive motion (retract, back out) when it keeps every future at least as
+// far as the person is now, although closer than the separation (someone walked into the
+// robot's separation, or nothing else is verified). Braking there would hold the robot in place
+// while the person comes on; moving away never closes the gap. Project decision
+// (docs/scenarios.md, "Safety rules"): ISO/TS 15066 speed and separation monitoring asks for a
+// protective stop, and says nothing of motion away from the person.
+SafetyDecision SafetyLayer::judge_inside(const Judging& j, double clear_now, SafetyDecision out) {
+  out.basis = SafetyBasis::kPresent;
+  double r = 2.0;  // no retreat without motion
+  if (j.top > 0) {
+    check_separation_ = std::max(0.0, clear_now - kRetreatSlack);
+    r = trajectory_risk(*j.task, j.top, spec_.horizon_s + j.dt, Motion::kEvade, j.futures,
+                        j.reachable, j.give_up);
+    check_separation_ = spec_.separation_m;
+  }
+  if (r <= spec_.stop_risk) {
+    out.candidate = Candidate::kRetreat;
+    out.scale = j.top;
+    out.motion = Motion::kEvade;
+    out.risk = r;
+    stop_until_ = -1;
+    follow_ = Candidate::kBrake;
+    return out;
+  }
+  out.risk = 1;
+  return hold_stop(j.q->t, out);
+}
+
+SafetyDecision SafetyLayer::take(const Judging& j, Candidate c, double scale, Motion motion,
+                                 double risk, SafetyDecision out) {
+  out.candidate = c;
+  out.scale = scale;
+  out.motion = motion;
+  out.risk = risk;
+  stop_until_ = -1;
+  follow_ = c == Candidate::kFailSafe ? Candidate::kBrake : c;
+  follow_scale_ = scale;
+  follow_until_ = j.q->t + spec_.horizon_s;
+  return out;
+}
+
+// Outside the separation now: the first verified candidate, in order.
+SafetyDecision SafetyLayer::judge_candidates(const Judging& j, SafetyDecision out) {
+  const TaskController& task = *j.task;
+  const double hold = spec_.horizon_s + j.dt;
   // Inside a protective stop: stay stopped while standing is verified.
-  if (q.t < stop_until_) {
-    const double r = trajectory_risk(task, 0, 0, Motion::kTask, futures, reachable, futures);
+  if (j.q->t < stop_until_) {
+    const double r = trajectory_risk(task, 0, 0, Motion::kTask, j.futures, j.reachable, j.futures);
     if (r <= spec_.stop_risk) {
       out.risk = r;
       out.stop = true;
@@ -357,60 +383,57 @@ SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskContro
       return out;
     }
   }
-  auto take = [&](Candidate c, double scale, Motion motion, double risk) {
-    out.candidate = c;
-    out.scale = scale;
-    out.motion = motion;
-    out.risk = risk;
-    stop_until_ = -1;
-    follow_ = c == Candidate::kFailSafe ? Candidate::kBrake : c;
-    follow_scale_ = scale;
-    follow_until_ = q.t + spec_.horizon_s;
-    return out;
-  };
   double last_scale = -1;
   for (size_t c = 0; c < spec_.candidates.size(); ++c) {
-    const double scale = std::min(spec_.candidates[c], q.max_scale);
+    const double scale = std::min(spec_.candidates[c], j.q->max_scale);
     if (scale <= 0 || scale == last_scale) continue;
     last_scale = scale;
-    const double r = trajectory_risk(task, scale, dt, Motion::kTask, futures, reachable, give_up);
-    if (r <= spec_.stop_risk) return take(Candidate::kFailSafe, scale, Motion::kTask, r);
+    const double r =
+        trajectory_risk(task, scale, j.dt, Motion::kTask, j.futures, j.reachable, j.give_up);
+    if (r <= spec_.stop_risk) return take(j, Candidate::kFailSafe, scale, Motion::kTask, r, out);
   }
   // Then, in order: going on (the task clears the conflict without stopping), braking to a
   // verified standstill (a protective stop), backing out or retracting.
-  if (top > 0) {
-    const double r = trajectory_risk(task, top, spec_.horizon_s + dt, Motion::kTask, futures,
-                                     reachable, give_up);
-    if (r <= spec_.stop_risk) return take(Candidate::kGoOn, top, Motion::kTask, r);
+  if (j.top > 0) {
+    const double r =
+        trajectory_risk(task, j.top, hold, Motion::kTask, j.futures, j.reachable, j.give_up);
+    if (r <= spec_.stop_risk) return take(j, Candidate::kGoOn, j.top, Motion::kTask, r, out);
   }
-  const double standing = trajectory_risk(task, 0, 0, Motion::kTask, futures, reachable, futures);
+  const double standing =
+      trajectory_risk(task, 0, 0, Motion::kTask, j.futures, j.reachable, j.futures);
   if (standing <= spec_.stop_risk) {
     out.risk = standing;
-    return hold_stop(q.t, out);
+    return hold_stop(j.q->t, out);
   }
-  if (top > 0) {
-    const double r = trajectory_risk(task, top, spec_.horizon_s + dt, Motion::kEvade, futures,
-                                     reachable, give_up);
-    if (r <= spec_.stop_risk) return take(Candidate::kEvade, top, Motion::kEvade, r);
+  if (j.top > 0) {
+    const double r =
+        trajectory_risk(task, j.top, hold, Motion::kEvade, j.futures, j.reachable, j.give_up);
+    if (r <= spec_.stop_risk) return take(j, Candidate::kEvade, j.top, Motion::kEvade, r, out);
   }
-  // Nothing verified now: a verified go-on or evasion is followed while its horizon lasts;
-  // otherwise brake, which is where the last verified fail-safe brakes.
-  if (follow_ != Candidate::kBrake && q.t <= follow_until_ + 1e-9) {
+  return judge_unverified(j, standing, out);
+}
+
+// Nothing verified now: a verified go-on or evasion is followed while its horizon lasts;
+// otherwise brake, which is where the last verified fail-safe brakes.
+SafetyDecision SafetyLayer::judge_unverified(const Judging& j, double standing,
+                                             SafetyDecision out) {
+  const double t = j.q->t;
+  if (follow_ != Candidate::kBrake && t <= follow_until_ + 1e-9) {
     out.candidate = Candidate::kFollow;
     out.scale = follow_scale_;
     out.motion = follow_ == Candidate::kEvade ? Motion::kEvade : Motion::kTask;
-    out.risk = trajectory_risk(task, follow_scale_, follow_until_ - q.t + dt, out.motion, futures,
-                               reachable, futures);
+    out.risk = trajectory_risk(*j.task, follow_scale_, follow_until_ - t + j.dt, out.motion,
+                               j.futures, j.reachable, j.futures);
     return out;
   }
   // Still nothing: the lesser risk of standing and of moving away (a person who walks at an
   // arm stretched out is better met by its retraction than by a stop).
-  if (top > 0) {
-    const double r = trajectory_risk(task, top, spec_.horizon_s + dt, Motion::kEvade, futures,
-                                     reachable, futures);
+  if (j.top > 0) {
+    const double r = trajectory_risk(*j.task, j.top, spec_.horizon_s + j.dt, Motion::kEvade,
+                                     j.futures, j.reachable, j.futures);
     if (r < standing) {
       out.candidate = Candidate::kRetreat;
-      out.scale = top;
+      out.scale = j.top;
       out.motion = Motion::kEvade;
       out.risk = r;
       out.stop = false;
@@ -420,7 +443,7 @@ SafetyDecision SafetyLayer::forecast_rule(const SafetyQuery& q, const TaskContro
     }
   }
   out.risk = standing;
-  return hold_stop(q.t, out);
+  return hold_stop(t, out);
 }
 
 SafetyDecision SafetyLayer::iso_rule(const SafetyQuery& q, const TaskController& task,

@@ -147,6 +147,26 @@ class SafetyLayer {
   double trajectory_risk(const TaskController& task, double scale, double hold_s, Motion motion,
                          int futures, bool reachable, int give_up);
 
+  // The stages of forecast_rule (safety.cc), and what they share for one query.
+  struct Judging {
+    const SafetyQuery* q = nullptr;
+    const TaskController* task = nullptr;
+    int futures = 0;         // how many futures prepare_futures placed
+    bool reachable = false;  // ... of the reachable set, not of a forecast
+    int give_up = 0;         // violations beyond which a candidate cannot pass
+    double dt = 0;           // the task's control period
+    double top = 0;          // the highest speed scale the query allows
+  };
+  // The present check: true when the robot, where it is commanded now, is within the
+  // separation of the person; *clear_now is the person's clearance now (at most the separation).
+  bool present_inside(const SafetyQuery& q, const TaskController& task, bool reachable,
+                      double* clear_now);
+  SafetyDecision judge_inside(const Judging& j, double clear_now, SafetyDecision out);
+  SafetyDecision judge_candidates(const Judging& j, SafetyDecision out);
+  SafetyDecision take(const Judging& j, Candidate c, double scale, Motion motion, double risk,
+                      SafetyDecision out);
+  SafetyDecision judge_unverified(const Judging& j, double standing, SafetyDecision out);
+
   SafetySpec spec_;
   const mjModel* m_;
   Skeleton skel_;

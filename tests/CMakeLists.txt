@@ -134,6 +134,13 @@ motron_add_test(test_training_masks
 motron_add_test(test_sim_npz SOURCES sim/test_npz_io.cc LIBS motron_sim PkgConfig::LIBZIP)
 motron_add_test(test_sim_export_bvh SOURCES sim/test_export_bvh.cc LIBS motron_sim)
 
+# The training run (sim/training_run.h, motron_sim_runs): training, resuming, stop requests, the
+# learning-rate schedule and warm starts.
+motron_add_test(test_training_run
+  SOURCES sim/test_train_run.cc sim/test_lr_schedule.cc
+  LIBS motron_sim_runs)
+add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
+
 # render/: off-screen rendering (OSMesa/llvmpipe). The test sources set LP_NUM_THREADS=1 (one
 # llvmpipe thread, so the suite does not oversubscribe the 2 cores); motron_render carries
 # LeakSanitizer suppressions for Mesa and LLVM only (render/src/gl_context.cc). They pass under
@@ -157,12 +164,7 @@ target_compile_definitions(test_render_cli PRIVATE MOTRON_SOURCE_DIR="${CMAKE_SO
 add_dependencies(test_render_cli motron-sim)
 gtest_discover_tests(test_render_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS render)
 
-# cli/: the training run (sim/training_run.h, motron_sim_runs) and the motron-sim program itself.
-motron_add_test(test_training_run
-  SOURCES cli/test_train_run.cc cli/test_lr_schedule.cc
-  LIBS motron_sim_runs)
-add_dependencies(test_training_run motron-sim)  # TrainRun.Sigterm..., ModelInfo.Program...
-
+# cli/: the motron-sim program itself.
 # Runs motron-sim export-model and model-info on checkpoints of both format versions.
 motron_add_test(test_cli_export_model SOURCES cli/test_cli_export_model.cc LIBS motron_forecasting)
 add_dependencies(test_cli_export_model motron-sim)

@@ -6,6 +6,7 @@ add_library(motron_forecasting
   src/clip.cc
   src/atomic_file.cc
   src/io/binary_io.cc
+  src/io/json_string.cc
   src/clip_ops.cc
   src/clip_sequence.cc
   src/clip_io.cc

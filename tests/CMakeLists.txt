@@ -35,6 +35,8 @@ motron_add_test(test_atomic_file
 motron_add_test(test_binary_io
   SOURCES forecasting/io/test_binary_io.cc
   LIBS motron_forecasting ZLIB::ZLIB)
+# The one JSON string escaper every JSON writer uses (RFC 8259 escapes, UTF-8 untouched).
+motron_add_test(test_json_string SOURCES forecasting/io/test_json_string.cc LIBS motron_forecasting)
 
 # forecasting/model/: Motron network: layer reductions, parameter counts, float/double, forecast
 # API, results independent of buffer addresses; gradient checks.

@@ -6,6 +6,7 @@
 #include "motron/clip_io.h"
 #include "motron/error.h"
 #include "motron/eval/motron_forecaster.h"
+#include "motron/io/json_string.h"
 #include "motron/model/checkpoint.h"
 #include "motron/sim/eval_data.h"
 
@@ -32,15 +33,6 @@ std::string mat_json(const Mat3d& m) {
   for (int r = 0; r < 3; ++r)
     s += (r ? ", [" : "[") + num(m(r, 0)) + ", " + num(m(r, 1)) + ", " + num(m(r, 2)) + "]";
   return s + "]";
-}
-
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) o += c;
-  }
-  return o + "\"";
 }
 
 // One step of the "predictions" array: W-Mean, every node's modes, the root position's modes.
@@ -76,8 +68,8 @@ std::string mixture_json(const ForecastOptions& a, const Checkpoint& ckpt, const
                          const MotronMixture& mx) {
   const double fps = ckpt.model.fps;
   std::string s = "{\n";
-  s += "  \"checkpoint\": " + json_str(a.checkpoint) + ",\n";
-  s += "  \"clip\": " + json_str(a.clip) + ",\n";
+  s += "  \"checkpoint\": " + json_string(a.checkpoint) + ",\n";
+  s += "  \"clip\": " + json_string(a.clip) + ",\n";
   s += "  \"frame\": " + std::to_string(a.frame) + ",\n";
   s += "  \"fps\": " + num(fps) + ",\n";
   s += "  \"history\": " + std::to_string(ckpt.model.history) + ",\n";
@@ -89,7 +81,7 @@ std::string mixture_json(const ForecastOptions& a, const Checkpoint& ckpt, const
   for (int k = 0; k < mx.Z; ++k) s += (k ? ", " : "") + num(mx.pi[k]);
   s += "],\n  \"nodes\": [";
   for (int n = 0; n < mx.N; ++n)
-    s += std::string(n ? ", " : "") + "{\"joint\": " + json_str(skel.joints[mx.node_joint[n]]) +
+    s += std::string(n ? ", " : "") + "{\"joint\": " + json_string(skel.joints[mx.node_joint[n]]) +
          ", \"index\": " + std::to_string(mx.node_joint[n]) + "}";
   s += "],\n  \"predictions\": [";
   for (int t = 0; t < mx.T; ++t) s += std::string(t ? "," : "") + step_json(mx, t, fps);

@@ -3,11 +3,11 @@
 // timings.csv, each atomically, results.csv last.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
 #include "motron/atomic_file.h"
 #include "motron/error.h"
+#include "motron/io/json_string.h"
 #include "runner_internal.h"
 
 namespace motron::scenarios::runner {
@@ -21,21 +21,6 @@ std::string csv_field(const std::string& s) {
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
-}
-
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
 }
 
 std::string json_number(double v) {

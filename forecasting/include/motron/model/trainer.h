@@ -3,7 +3,7 @@
 // buffer), a fixed-order gradient sum (identical results for a given seed and thread count), the
 // loss scale, global-norm clipping and AdamW-amsgrad. Checkpoints capture the complete state, so
 // restore() + step() continues bit-identically to an uninterrupted run with the same threads.
-// Data loading, progress output and signals are the CLI's (cli/train_run.h).
+// Data loading, progress output and signals are the training run's (sim/training_run.h).
 #pragma once
 
 #include <cstdint>

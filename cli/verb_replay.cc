@@ -1,5 +1,6 @@
 // motron-sim replay CLIP [--humanoid XML]: kinematic replay of a clip in MuJoCo, with a summary.
 #include "motron/sim/mocap_import.h"
+#include "motron/sim/replay_summary.h"
 #include "replay_common.h"
 #include "verbs.h"
 
@@ -18,7 +19,8 @@ void add_replay_verb(CLI::App& app) {
                   "else generated from it)");
   cmd->callback([args] {
     const Clip clip = sim::import_clip(args->clip);
-    replay_and_report(clip, resolve_humanoid(clip.skeleton, args->humanoid));
+    const Humanoid h = resolve_humanoid(clip.skeleton, args->humanoid);
+    sim::replay_and_report(clip, h.model.get(), h.label);
   });
 }
 

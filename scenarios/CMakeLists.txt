@@ -44,6 +44,8 @@ add_library(motron_scenarios
   src/augment/augment_yaml.cc
   src/augment/augment_mask.cc
   src/augment/augment.cc
+  # demo/: the shipped demo's stages: replay, forecast videos, the robot study and its report
+  src/demo/demo.cc
 )
 target_include_directories(motron_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(motron_scenarios PUBLIC motron_sim motron_render motron_forecasting

@@ -11,6 +11,7 @@ add_library(motron_sim
   src/import_clip.cc
   src/mjcf_humanoid.cc
   src/replay.cc
+  src/replay_summary.cc
   src/training_data.cc
   src/npz_io.cc
   src/clip_npz.cc

@@ -165,6 +165,14 @@ Mat3d cov_from_head(const float* raw, double scale) {
   return h.L * h.L.transpose();
 }
 
+// A 3x3 matrix from the distribution module's row-major float layout.
+Mat3d mat3_row_major(const float* x) {
+  Mat3d M;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) M(r, c) = x[3 * r + c];
+  return M;
+}
+
 }  // namespace
 
 struct MotronPoseForecaster::Impl {
@@ -184,6 +192,18 @@ struct MotronPoseForecaster::Impl {
   // last-visible model starts them at their last visible value (history.visible).
   void run(const PoseSequence& history, int steps, int joints, MotronDistribution* d,
            bool identity_input);
+
+ private:
+  // The stages of run(), in order. Each writes into this scratch or into `d`, whose vectors
+  // keep their capacity between queries, so a control loop's query allocates nothing.
+  void check_query(const PoseSequence& history, int steps, int joints) const;
+  void fill_network_input(const PoseSequence& history);
+  bool fill_decoder_start(const PoseSequence& history, int joints);
+  void copy_raw_outputs(const ForecastResult<float>& r, int steps, int joints,
+                        const PoseSequence& history, MotronDistribution* d) const;
+  void fill_rotation_mixture(const ForecastResult<float>& r, MotronDistribution* d);
+  void fill_position_mixture(const ForecastResult<float>& r, const MixtureView<float>& v,
+                             MotronMixture* mx);
 };
 
 MotronPoseForecaster::MotronPoseForecaster(const Model<float>& model, const Skeleton& skeleton,
@@ -206,14 +226,34 @@ MotronPoseForecaster::~MotronPoseForecaster() = default;
 
 void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int joints,
                                      MotronDistribution* d, bool identity_input) {
-  const int H = net->history(), N = int(node_joint.size());
+  check_query(history, steps, joints);
+  fill_network_input(history);
+  // Only a last-visible model given identity-filled occlusions moves the decoder's start.
+  const bool held_any = identity_input && model.shape.last_visible_start &&
+                        !history.visible.empty() && fill_decoder_start(history, joints);
+  const ForecastResult<float> r =
+      net->forecast(q.data(), model.shape.position ? p.data() : nullptr, *ws,
+                    held_any ? start_q.data() : nullptr, held_any ? start_held.data() : nullptr);
+  copy_raw_outputs(r, steps, joints, history, d);
+  fill_rotation_mixture(r, d);
+}
+
+// The caller's history and step count against the model's window, before any work.
+void MotronPoseForecaster::Impl::check_query(const PoseSequence& history, int steps,
+                                             int joints) const {
+  const int H = net->history();
   if (history.frames() != H || history.joints != joints)
     throw Error("motron: the history does not match the model (" + std::to_string(H) +
                 " frames of " + std::to_string(joints) + " joints expected)");
   if (steps < 1 || steps > net->horizon())
     throw Error("motron: " + std::to_string(steps) + " steps asked, the model forecasts at most " +
                 std::to_string(net->horizon()));
-  const bool position = model.shape.position;
+}
+
+// The network's node tensors (q: [H][N][4], p: [H][3]) in float, with the quaternion signs
+// chosen by the rule the model was trained with (model/window_signs.h).
+void MotronPoseForecaster::Impl::fill_network_input(const PoseSequence& history) {
+  const int H = net->history(), N = int(node_joint.size());
   q.resize(size_t(H) * N * 4);
   p.resize(size_t(H) * 3);
   for (int n = 0; n < N; ++n) {
@@ -229,27 +269,34 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
   if (sign_rule == SignRule::kPresentFrame) anchor_window_signs(q.data(), H, (float*)nullptr, 0, N);
   for (int s = 0; s < H; ++s)
     for (int c = 0; c < 3; ++c) p[size_t(s) * 3 + c] = float(history.root_translation[s][c]);
-  // Decoder start (model.occluded_start = last-visible, model/occluded_start.h): the encoder
-  // keeps the identity of an occluded joint, the decoder starts at its last visible value.
-  bool held_any = false;
-  if (identity_input && model.shape.last_visible_start && !history.visible.empty()) {
-    if (history.visible.size() != size_t(H) * joints)
-      throw Error("motron: the history's visibility mask does not match its poses");
-    node_visible.resize(size_t(H) * N);
-    for (int s = 0; s < H; ++s)
-      for (int n = 0; n < N; ++n)
-        node_visible[size_t(s) * N + n] = history.visible[size_t(s) * joints + node_joint[n]];
-    start_q.resize(size_t(N) * 4);
-    start_held.resize(size_t(N));
-    const std::vector<float>& mean = model.shape.start_mean;
-    held_any = decoder_start(q.data(), node_visible.data(), H, N,
-                             mean.empty() ? static_cast<const float*>(nullptr) : mean.data(),
-                             start_q.data(), start_held.data()) > 0;
-  }
-  const ForecastResult<float> r =
-      net->forecast(q.data(), position ? p.data() : nullptr, *ws,
-                    held_any ? start_q.data() : nullptr, held_any ? start_held.data() : nullptr);
-  const int Tn = r.T, Z = r.Z, T = steps;
+}
+
+// Decoder start (model.occluded_start = last-visible, model/occluded_start.h): the encoder
+// keeps the identity of an occluded joint, the decoder starts at its last visible value.
+// Returns whether any joint is held (start_q / start_held are then the network's start).
+bool MotronPoseForecaster::Impl::fill_decoder_start(const PoseSequence& history, int joints) {
+  const int H = net->history(), N = int(node_joint.size());
+  if (history.visible.size() != size_t(H) * joints)
+    throw Error("motron: the history's visibility mask does not match its poses");
+  node_visible.resize(size_t(H) * N);
+  for (int s = 0; s < H; ++s)
+    for (int n = 0; n < N; ++n)
+      node_visible[size_t(s) * N + n] = history.visible[size_t(s) * joints + node_joint[n]];
+  start_q.resize(size_t(N) * 4);
+  start_held.resize(size_t(N));
+  const std::vector<float>& mean = model.shape.start_mean;
+  return decoder_start(q.data(), node_visible.data(), H, N,
+                       mean.empty() ? static_cast<const float*>(nullptr) : mean.data(),
+                       start_q.data(), start_held.data()) > 0;
+}
+
+// The raw float outputs of the first `steps` steps: what mixture_loss and sample_mixture read
+// (the distribution's view()), so likelihoods and samples use the network's own numbers.
+void MotronPoseForecaster::Impl::copy_raw_outputs(const ForecastResult<float>& r, int steps,
+                                                  int joints, const PoseSequence& history,
+                                                  MotronDistribution* d) const {
+  const int H = net->history(), N = int(node_joint.size()), Z = r.Z, T = steps;
+  const bool position = model.shape.position;
   d->T = T;
   d->N = N;
   d->Z = Z;
@@ -264,17 +311,24 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
   d->dq.assign(r.dq, r.dq + tnz * 4);  // steps are the leading axis, so a prefix is steps 1..T
   d->mu.assign(r.mu, r.mu + tnz * 4);
   d->w.assign(r.w, r.w + tnz * 6);
-  (void)Tn;
   if (position) {
     d->p0.assign(r.p0, r.p0 + 3);
     d->m.assign(r.m, r.m + size_t(T) * Z * 3);
     d->wp.assign(r.wp, r.wp + size_t(T) * Z * 6);
   }
+}
+
+// The double mixture (MotronMixture) of the copied outputs: the quaternions, the per-step
+// covariances of the rotation increments and Sigma_t (spec 4.2) from the distribution module.
+void MotronPoseForecaster::Impl::fill_rotation_mixture(const ForecastResult<float>& r,
+                                                       MotronDistribution* d) {
+  const int T = d->T, N = d->N, Z = d->Z;
+  const size_t tnz = size_t(T) * N * Z;
   MotronMixture& mx = d->mix;
   mx.T = T;
   mx.N = N;
   mx.Z = Z;
-  mx.position = position;
+  mx.position = d->position;
   mx.node_joint = node_joint;
   mx.pi.assign(r.pi, r.pi + Z);
   mx.q0.resize(N);
@@ -289,36 +343,33 @@ void MotronPoseForecaster::Impl::run(const PoseSequence& history, int steps, int
     mx.mu[i] = Quatd(r.mu[4 * i], r.mu[4 * i + 1], r.mu[4 * i + 2], r.mu[4 * i + 3]);
     mx.sigma_dq[i] = cov_from_head(r.w + 6 * i, 1.0);
   }
-
-  // Sigma_t (spec 4.2) and the position components (spec 13.3) from the distribution module.
   const MixtureView<float> v = d->view();
   sig.resize(tnz * 9);
   rotation_covariances(v, sig.data());
-  auto mat = [](const float* x) {
-    Mat3d M;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) M(r, c) = x[3 * r + c];
-    return M;
-  };
-  for (size_t i = 0; i < tnz; ++i) mx.sigma[i] = mat(&sig[9 * i]);
-  if (position) {
-    mx.p0 = Vec3d(r.p0[0], r.p0[1], r.p0[2]);
-    const size_t tz = size_t(T) * Z;
-    mup.resize(tz * 3);
-    sp.resize(tz * 9);
-    position_components(v, mup.data(), sp.data());
-    mx.m.resize(tz);
-    mx.sigma_dp.resize(tz);
-    mx.mu_p.resize(tz);
-    mx.sigma_p.resize(tz);
-    const double f = model.shape.velocity_factor;
-    for (size_t i = 0; i < tz; ++i) {
-      mx.m[i] = Vec3d(r.m[3 * i], r.m[3 * i + 1], r.m[3 * i + 2]);
-      mx.sigma_dp[i] = cov_from_head(r.wp + 6 * i, 1.0 / f);
+  for (size_t i = 0; i < tnz; ++i) mx.sigma[i] = mat3_row_major(&sig[9 * i]);
+  if (d->position) fill_position_mixture(r, v, &mx);
+}
 
-      mx.mu_p[i] = Vec3d(mup[3 * i], mup[3 * i + 1], mup[3 * i + 2]);
-      mx.sigma_p[i] = mat(&sp[9 * i]);
-    }
+// The root position's components (spec 13.3): the velocity heads' covariances, scaled back by
+// the velocity factor the network was trained with, and the integrated means and covariances.
+void MotronPoseForecaster::Impl::fill_position_mixture(const ForecastResult<float>& r,
+                                                       const MixtureView<float>& v,
+                                                       MotronMixture* mx) {
+  mx->p0 = Vec3d(r.p0[0], r.p0[1], r.p0[2]);
+  const size_t tz = size_t(mx->T) * mx->Z;
+  mup.resize(tz * 3);
+  sp.resize(tz * 9);
+  position_components(v, mup.data(), sp.data());
+  mx->m.resize(tz);
+  mx->sigma_dp.resize(tz);
+  mx->mu_p.resize(tz);
+  mx->sigma_p.resize(tz);
+  const double f = model.shape.velocity_factor;
+  for (size_t i = 0; i < tz; ++i) {
+    mx->m[i] = Vec3d(r.m[3 * i], r.m[3 * i + 1], r.m[3 * i + 2]);
+    mx->sigma_dp[i] = cov_from_head(r.wp + 6 * i, 1.0 / f);
+    mx->mu_p[i] = Vec3d(mup[3 * i], mup[3 * i + 1], mup[3 * i + 2]);
+    mx->sigma_p[i] = mat3_row_major(&sp[9 * i]);
   }
 }
 

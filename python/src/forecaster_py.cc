@@ -366,20 +366,28 @@ class PyStream {
   std::vector<int> modes_;
 };
 
-void init_forecaster(py::module_& m) {
-  py::class_<PyForecaster>(
-      m, "Forecaster",
-      "A Motron checkpoint (training or inference-only). predict() gives the output "
-      "distribution of the history ending at a frame (the numbers `motron-sim forecast` "
-      "writes), sample() draws futures from the last prediction, stream() a forecaster fed one "
-      "observation per control step. Not thread-safe.")
-      .def(py::init([](const py::object& path, const std::string& occluded) {
-             return std::make_unique<PyForecaster>(fspath(path), occluded);
-           }),
-           py::arg("checkpoint"), py::arg("occluded_input") = "identity",
-           "occluded_input: how an occluded joint enters the network, 'identity' (what node "
-           "dropout trains) or 'last_visible'")
-      .def_property_readonly("checkpoint", [](const PyForecaster& f) { return f.path_; })
+// Forecaster.stream(): history frames and max_steps default to the model's H and horizon.
+static std::unique_ptr<PyStream> make_stream(PyForecaster& f, const py::object& history,
+                                             const py::object& max_steps) {
+  const int h = history.is_none() ? f.H() : history.cast<int>();
+  const int s = max_steps.is_none() ? f.model_.horizon : max_steps.cast<int>();
+  if (s < 1 || s > f.model_.horizon)
+    throw Error(f.path_ + ": max_steps " + std::to_string(s) + " outside 1.." +
+                std::to_string(f.model_.horizon));
+  return std::make_unique<PyStream>(&f, h, s);
+}
+
+static std::string forecaster_repr(const PyForecaster& f) {
+  std::ostringstream s;
+  s << "<motron_sim.Forecaster '" << f.path_ << "': " << f.skeleton_.name << ", " << f.model_.fps
+    << " Hz, H=" << f.model_.history << ", T=" << f.model_.horizon << ", Z=" << f.model_.latent
+    << ">";
+  return s.str();
+}
+
+// What the checkpoint holds: its model's shape and the skeleton it was trained on.
+static void define_forecaster_properties(py::class_<PyForecaster>& cls) {
+  cls.def_property_readonly("checkpoint", [](const PyForecaster& f) { return f.path_; })
       .def_property_readonly(
           "fps", [](const PyForecaster& f) { return f.model_.fps; }, "the model's frame rate (Hz)")
       .def_property_readonly("history", &PyForecaster::H, "history frames H")
@@ -403,10 +411,18 @@ void init_forecaster(py::module_& m) {
       .def_property_readonly(
           "node_joints", [](const PyForecaster& f) { return f.skeleton_.dynamic_joints(); },
           "the network's nodes (skeleton joint indices)")
-      .def("predict", &PyForecaster::predict_clip, py::arg("clip"), py::arg("frame"),
-           py::arg("steps") = py::none(),
-           "The forecast from the H frames of `clip` ending at `frame`, counted at the model's "
-           "rate (the clip is resampled to it, phase 0, as `motron-sim forecast --frame`).")
+      .def_property_readonly(
+          "_last_allocations", [](const PyForecaster& f) { return f.last_allocations_; },
+          "heap allocations of the last predict() before its numpy arrays (tests: 0 after "
+          "warm-up)");
+}
+
+// The queries. predict() is overloaded: pybind11 tries the clip form first, then the arrays.
+static void define_forecaster_queries(py::class_<PyForecaster>& cls) {
+  cls.def("predict", &PyForecaster::predict_clip, py::arg("clip"), py::arg("frame"),
+          py::arg("steps") = py::none(),
+          "The forecast from the H frames of `clip` ending at `frame`, counted at the model's "
+          "rate (the clip is resampled to it, phase 0, as `motron-sim forecast --frame`).")
       .def("predict", &PyForecaster::predict_array, py::arg("history"),
            py::arg("root") = py::none(), py::arg("visible") = py::none(),
            py::arg("steps") = py::none(),
@@ -416,31 +432,14 @@ void init_forecaster(py::module_& m) {
       .def("sample", &PyForecaster::sample, py::arg("n"), py::arg("seed") = 0,
            "n futures drawn from the last prediction's mixture (spec 5.2): dict rotations "
            "[n, T, joints, 4], root [n, T, 3], modes [n]. The same seed gives the same draw.")
-      .def(
-          "stream",
-          [](PyForecaster& f, const py::object& history, const py::object& max_steps) {
-            const int h = history.is_none() ? f.H() : history.cast<int>();
-            const int s = max_steps.is_none() ? f.model_.horizon : max_steps.cast<int>();
-            if (s < 1 || s > f.model_.horizon)
-              throw Error(f.path_ + ": max_steps " + std::to_string(s) + " outside 1.." +
-                          std::to_string(f.model_.horizon));
-            return std::make_unique<PyStream>(&f, h, s);
-          },
-          py::arg("history") = py::none(), py::arg("max_steps") = py::none(),
-          py::keep_alive<0, 1>(),
-          "A streaming forecaster (the scenarios' control loop): observe(t, pose, root, "
-          "visible) per step at any rate, query(steps) at the latest model frame.")
-      .def_property_readonly(
-          "_last_allocations", [](const PyForecaster& f) { return f.last_allocations_; },
-          "heap allocations of the last predict() before its numpy arrays (tests: 0 after warm-up)")
-      .def("__repr__", [](const PyForecaster& f) {
-        std::ostringstream s;
-        s << "<motron_sim.Forecaster '" << f.path_ << "': " << f.skeleton_.name << ", "
-          << f.model_.fps << " Hz, H=" << f.model_.history << ", T=" << f.model_.horizon
-          << ", Z=" << f.model_.latent << ">";
-        return s.str();
-      });
+      // keep_alive: the stream keeps a pointer to this forecaster (PyStream::f_).
+      .def("stream", &make_stream, py::arg("history") = py::none(),
+           py::arg("max_steps") = py::none(), py::keep_alive<0, 1>(),
+           "A streaming forecaster (the scenarios' control loop): observe(t, pose, root, "
+           "visible) per step at any rate, query(steps) at the latest model frame.");
+}
 
+static void define_stream(py::module_& m) {
   py::class_<PyStream>(m, "Stream",
                        "The project's StreamingForecaster: the last H model frames in a ring, "
                        "resampled to the model's rate, occluded joints as the forecaster takes "
@@ -467,6 +466,25 @@ void init_forecaster(py::module_& m) {
                              [](const PyStream& s) { return s.stream_.history_frames(); })
       .def_property_readonly("latest_time",
                              [](const PyStream& s) { return s.stream_.latest_time(); });
+}
+
+void init_forecaster(py::module_& m) {
+  py::class_<PyForecaster> cls(
+      m, "Forecaster",
+      "A Motron checkpoint (training or inference-only). predict() gives the output "
+      "distribution of the history ending at a frame (the numbers `motron-sim forecast` "
+      "writes), sample() draws futures from the last prediction, stream() a forecaster fed one "
+      "observation per control step. Not thread-safe.");
+  cls.def(py::init([](const py::object& path, const std::string& occluded) {
+            return std::make_unique<PyForecaster>(fspath(path), occluded);
+          }),
+          py::arg("checkpoint"), py::arg("occluded_input") = "identity",
+          "occluded_input: how an occluded joint enters the network, 'identity' (what node "
+          "dropout trains) or 'last_visible'");
+  define_forecaster_properties(cls);
+  define_forecaster_queries(cls);
+  cls.def("__repr__", &forecaster_repr);
+  define_stream(m);
 }
 
 }  // namespace motron::python

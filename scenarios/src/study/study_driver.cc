@@ -269,92 +269,129 @@ std::string remove_stale_study(const Study& study, const std::string& dir) {
   return why;
 }
 
+namespace {
+
+// The workers of one run_study: the runs still to start and those running.
+struct Pool {
+  const Study& study;
+  const StudyOptions& opt;
+  std::string exe;
+  std::deque<const StudyRun*> todo;
+  std::map<pid_t, Worker> running;
+};
+
+// The runs of this shard still to do into pool->todo; counts the selected and finished ones.
+void select_runs(Pool* pool, StudyOutcome* out) {
+  for (const StudyRun& r : pool->study.runs) {
+    if (!pool->opt.shard.contains(r.index)) continue;
+    ++out->selected;
+    if (run_finished(pool->opt.out_dir, r))
+      ++out->already;
+    else
+      pool->todo.push_back(&r);
+  }
+}
+
+// Starts runs until --jobs workers run or none is left.
+void start_workers(Pool* pool) {
+  while (!pool->todo.empty() && int(pool->running.size()) < pool->opt.jobs) {
+    const StudyRun* r = pool->todo.front();
+    pool->todo.pop_front();
+    const std::string rdir = run_dir(pool->opt.out_dir, *r);
+    fs::remove_all(rdir);  // a failed or half-written earlier attempt
+    fs::create_directories(rdir);
+    Worker w;
+    w.run = r;
+    w.start = Clock::now();
+    w.pid = spawn_run(run_command(pool->study, *r, pool->exe, rdir),
+                      (fs::path(rdir) / "log.txt").string());
+    pool->running[w.pid] = w;
+  }
+}
+
+// A worker that ended with `status`: finished, stopped by us (neither done nor failed: the next
+// study run retries it), or failed (error.txt written).
+void judge_worker(const Pool& pool, const Worker& w, int status, StudyOutcome* out,
+                  Progress* progress) {
+  const std::string rdir = run_dir(pool.opt.out_dir, *w.run);
+  const double sec = std::chrono::duration<double>(Clock::now() - w.start).count();
+  const bool ok =
+      WIFEXITED(status) && WEXITSTATUS(status) == 0 && run_finished(pool.opt.out_dir, *w.run);
+  if (ok) {
+    ++out->finished;
+    progress->finished(*w.run, true, sec, "");
+    return;
+  }
+  if (out->interrupted && !run_finished(pool.opt.out_dir, *w.run)) return;
+  ++out->failed;
+  record_failure(rdir, *w.run, status, run_command(pool.study, *w.run, pool.exe, rdir));
+  const std::string err = read_text((fs::path(rdir) / "error.txt").string());
+  const size_t a = err.find("error: ");
+  progress->finished(
+      *w.run, false, sec,
+      "exit " + status_text(status) + ": " +
+          (a == std::string::npos ? "" : err.substr(a + 7, err.find('\n', a) - a - 7)));
+}
+
+// Reaps the workers that have ended; true when any had.
+bool reap_workers(Pool* pool, StudyOutcome* out, Progress* progress) {
+  bool reaped = false;
+  for (auto it = pool->running.begin(); it != pool->running.end();) {
+    int status = 0;
+    const pid_t p = waitpid(it->first, &status, WNOHANG);
+    if (p == 0 || (p < 0 && errno == EINTR)) {
+      ++it;
+      continue;
+    }
+    reaped = true;
+    const Worker w = it->second;
+    it = pool->running.erase(it);
+    judge_worker(*pool, w, status, out, progress);
+  }
+  return reaped;
+}
+
+}  // namespace
+
 StudyOutcome run_study(const Study& study, const StudyOptions& opt) {
   const auto t0 = Clock::now();
   if (opt.jobs < 1) throw Error("--jobs must be at least 1");
   prepare_study_dir(study, opt.out_dir);
-  const std::string exe = opt.exe.empty() ? self_exe() : opt.exe;
+  Pool pool{study, opt, opt.exe.empty() ? self_exe() : opt.exe, {}, {}};
   StudyOutcome out;
   out.total = int(study.runs.size());
-  std::deque<const StudyRun*> todo;
-  for (const StudyRun& r : study.runs) {
-    if (!opt.shard.contains(r.index)) continue;
-    ++out.selected;
-    if (run_finished(opt.out_dir, r))
-      ++out.already;
-    else
-      todo.push_back(&r);
-  }
+  select_runs(&pool, &out);
   Progress progress(opt, study, out.selected, out.already);
   if (opt.progress && !opt.tty)
     *opt.progress << "study " << study.name << ": " << out.selected << " runs"
                   << (opt.shard.count > 1 ? " in shard " + std::to_string(opt.shard.index) + "/" +
                                                 std::to_string(opt.shard.count)
                                           : std::string())
-                  << ", " << out.already << " already finished, " << todo.size() << " to run with "
-                  << opt.jobs << " worker" << (opt.jobs > 1 ? "s" : "") << std::endl;
+                  << ", " << out.already << " already finished, " << pool.todo.size()
+                  << " to run with " << opt.jobs << " worker" << (opt.jobs > 1 ? "s" : "")
+                  << std::endl;
 
   StopSignals signals;
-  std::map<pid_t, Worker> running;
   auto last_line = Clock::now() - std::chrono::seconds(1);
   bool reaped = false;
-  while (!todo.empty() || !running.empty()) {
+  while (!pool.todo.empty() || !pool.running.empty()) {
     if (g_stop && !out.interrupted) {
       out.interrupted = true;
-      todo.clear();
-      for (auto& [pid, w] : running) kill(pid, SIGTERM);
+      pool.todo.clear();
+      for (auto& [pid, w] : pool.running) kill(pid, SIGTERM);
     }
-    while (!todo.empty() && int(running.size()) < opt.jobs) {
-      const StudyRun* r = todo.front();
-      todo.pop_front();
-      const std::string rdir = run_dir(opt.out_dir, *r);
-      fs::remove_all(rdir);  // a failed or half-written earlier attempt
-      fs::create_directories(rdir);
-      Worker w;
-      w.run = r;
-      w.start = Clock::now();
-      w.pid = spawn_run(run_command(study, *r, exe, rdir), (fs::path(rdir) / "log.txt").string());
-      running[w.pid] = w;
-    }
+    start_workers(&pool);
     if (reaped || Clock::now() - last_line > std::chrono::milliseconds(500)) {
-      progress.line(int(running.size()));
+      progress.line(int(pool.running.size()));
       last_line = Clock::now();
     }
-    reaped = false;
-    for (auto it = running.begin(); it != running.end();) {
-      int status = 0;
-      const pid_t p = waitpid(it->first, &status, WNOHANG);
-      if (p == 0 || (p < 0 && errno == EINTR)) {
-        ++it;
-        continue;
-      }
-      reaped = true;
-      const Worker w = it->second;
-      it = running.erase(it);
-      const std::string rdir = run_dir(opt.out_dir, *w.run);
-      const double sec = std::chrono::duration<double>(Clock::now() - w.start).count();
-      const bool ok =
-          WIFEXITED(status) && WEXITSTATUS(status) == 0 && run_finished(opt.out_dir, *w.run);
-      if (ok) {
-        ++out.finished;
-        progress.finished(*w.run, true, sec, "");
-      } else if (out.interrupted && !run_finished(opt.out_dir, *w.run)) {
-        // Stopped by us: neither done nor failed; the next study run retries it.
-      } else {
-        ++out.failed;
-        record_failure(rdir, *w.run, status, run_command(study, *w.run, exe, rdir));
-        const std::string err = read_text((fs::path(rdir) / "error.txt").string());
-        const size_t a = err.find("error: ");
-        progress.finished(
-            *w.run, false, sec,
-            "exit " + status_text(status) + ": " +
-                (a == std::string::npos ? "" : err.substr(a + 7, err.find('\n', a) - a - 7)));
-      }
-    }
+    reaped = reap_workers(&pool, &out, &progress);
+    // Rewritten after every reaped worker: runs.csv tells how far a running study is.
     if (reaped)
       write_file_atomically((fs::path(opt.out_dir) / "runs.csv").string(),
                             runs_index_csv(study, opt.out_dir));
-    if (!running.empty() && !reaped) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!pool.running.empty() && !reaped)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   progress.end();
   write_study_tables(study, opt.out_dir);

@@ -577,84 +577,98 @@ struct Headline {
 
 const char* kRiskBinNames[4] = {"risk<0.01", "risk<0.1", "risk<0.3", "risk<=1"};
 
+// The per-run values of one headline cell, summarized when every run is in.
+struct HeadlineValues {
+  std::vector<double> times, belows, falses, misses, briers, cpms, corridors;
+};
+
+// The index in `out` of the cell of run info `i`, a new cell when it has none yet.
+size_t headline_cell(const RunInfo& i, std::vector<Headline>* out,
+                     std::vector<HeadlineValues>* values) {
+  size_t k = 0;
+  while (k < out->size() && !((*out)[k].family == i.family && (*out)[k].occlusion == i.occlusion &&
+                              (*out)[k].forecaster == i.forecaster && (*out)[k].safety == i.safety))
+    ++k;
+  if (k < out->size()) return k;
+  Headline h;
+  h.family = i.family;
+  h.occlusion = i.occlusion;
+  h.forecaster = i.forecaster;
+  h.safety = i.safety;
+  h.level = i.level.empty() ? "-" : i.level;
+  h.cell = i.cell;
+  out->push_back(h);
+  values->emplace_back();
+  return k;
+}
+
+using RiskBins =
+    std::map<std::string, std::pair<double, double>>;  // bin -> (decisions, violations)
+
+// One run's metrics `m` (and its risk bins, null: none) counted into its cell.
+void add_headline_run(const std::map<std::string, double>& m, const RiskBins* bins, Headline* h,
+                      HeadlineValues* v) {
+  auto get = [&](const char* name) {
+    auto it = m.find(name);
+    return it == m.end() ? NAN : it->second;
+  };
+  // A finite value of `name` into `to` (non-finite ones are not part of the cell).
+  auto keep = [&](const char* name, std::vector<double>* to) {
+    if (std::isfinite(get(name))) to->push_back(get(name));
+  };
+  ++h->n;
+  const bool ok = get("task_success") > 0.5;
+  h->success += ok;
+  if (ok) v->times.push_back(get("task_time_s"));
+  h->robot_caused += get("robot_caused_contacts") > 0;
+  h->human_caused += get("human_caused_contacts") > 0;
+  keep("time_below_separation_s", &v->belows);
+  keep("false_stop_s", &v->falses);
+  keep("missed_stop_s", &v->misses);
+  keep("risk_brier", &v->briers);
+  keep("cycles_per_min", &v->cpms);
+  keep("corridor_blocking_s", &v->corridors);
+  if (!bins) return;
+  for (int b = 0; b < 4; ++b) {
+    const auto it = bins->find(kRiskBinNames[b]);
+    if (it == bins->end()) continue;
+    h->bin_n[b] += it->second.first;
+    h->bin_v[b] += it->second.second;
+  }
+}
+
+// The cell's counts as shares of its runs, its values as means with intervals.
+void finish_headline(const HeadlineValues& v, Headline* h) {
+  h->success /= h->n;
+  h->robot_caused /= h->n;
+  h->human_caused /= h->n;
+  h->time = summarize(v.times);
+  h->below = summarize(v.belows);
+  h->false_stop = summarize(v.falses);
+  h->missed_stop = summarize(v.misses);
+  h->brier = summarize(v.briers);
+  h->cycles_per_min = summarize(v.cpms);
+  h->corridor = summarize(v.corridors);
+}
+
 std::vector<Headline> headline(const Study& st, const std::vector<Row>& rows) {
   const std::vector<RunInfo> info = run_infos(st);
   std::map<int, std::map<std::string, double>> by_run;
   for (const Row& r : rows)
     if (r.horizon < 0) by_run[r.run][r.metric] = r.value;
-  std::map<int, std::map<std::string, std::pair<double, double>>> bins;  // run -> bin -> (n, v)
+  std::map<int, RiskBins> bins;
   for (const Row& r : rows)
     if (r.horizon < 0 && (r.metric == "risk_bin_decisions" || r.metric == "risk_bin_violations"))
       (r.metric == "risk_bin_decisions" ? bins[r.run][r.group].first
                                         : bins[r.run][r.group].second) = r.value;
   std::vector<Headline> out;
-  std::vector<std::vector<double>> times, belows, falses, misses, briers, cpms, corridors;
-  for (const auto& entry : by_run) {
-    // Named, not a structured binding: lambdas may not capture those before C++20 (clang).
-    const int run = entry.first;
-    const std::map<std::string, double>& m = entry.second;
-    const RunInfo& i = info[size_t(run)];
-    size_t k = 0;
-    while (k < out.size() && !(out[k].family == i.family && out[k].occlusion == i.occlusion &&
-                               out[k].forecaster == i.forecaster && out[k].safety == i.safety))
-      ++k;
-    if (k == out.size()) {
-      Headline h;
-      h.family = i.family;
-      h.occlusion = i.occlusion;
-      h.forecaster = i.forecaster;
-      h.safety = i.safety;
-      h.level = i.level.empty() ? "-" : i.level;
-      h.cell = i.cell;
-      out.push_back(h);
-      times.emplace_back();
-      belows.emplace_back();
-      falses.emplace_back();
-      misses.emplace_back();
-      briers.emplace_back();
-      cpms.emplace_back();
-      corridors.emplace_back();
-    }
-    auto get = [&](const char* name) {
-      auto it = m.find(name);
-      return it == m.end() ? NAN : it->second;
-    };
-    Headline& h = out[k];
-    ++h.n;
-    const bool ok = get("task_success") > 0.5;
-    h.success += ok;
-    if (ok) times[k].push_back(get("task_time_s"));
-    h.robot_caused += get("robot_caused_contacts") > 0;
-    h.human_caused += get("human_caused_contacts") > 0;
-    if (std::isfinite(get("time_below_separation_s")))
-      belows[k].push_back(get("time_below_separation_s"));
-    if (std::isfinite(get("false_stop_s"))) falses[k].push_back(get("false_stop_s"));
-    if (std::isfinite(get("missed_stop_s"))) misses[k].push_back(get("missed_stop_s"));
-    if (std::isfinite(get("risk_brier"))) briers[k].push_back(get("risk_brier"));
-    if (std::isfinite(get("cycles_per_min"))) cpms[k].push_back(get("cycles_per_min"));
-    if (std::isfinite(get("corridor_blocking_s")))
-      corridors[k].push_back(get("corridor_blocking_s"));
-    if (bins.count(run))
-      for (int b = 0; b < 4; ++b) {
-        const auto it = bins[run].find(kRiskBinNames[b]);
-        if (it == bins[run].end()) continue;
-        h.bin_n[b] += it->second.first;
-        h.bin_v[b] += it->second.second;
-      }
+  std::vector<HeadlineValues> values;
+  for (const auto& [run, m] : by_run) {
+    const size_t k = headline_cell(info[size_t(run)], &out, &values);
+    const auto b = bins.find(run);
+    add_headline_run(m, b == bins.end() ? nullptr : &b->second, &out[k], &values[k]);
   }
-  for (size_t k = 0; k < out.size(); ++k) {
-    Headline& h = out[k];
-    h.success /= h.n;
-    h.robot_caused /= h.n;
-    h.human_caused /= h.n;
-    h.time = summarize(times[k]);
-    h.below = summarize(belows[k]);
-    h.false_stop = summarize(falses[k]);
-    h.missed_stop = summarize(misses[k]);
-    h.brier = summarize(briers[k]);
-    h.cycles_per_min = summarize(cpms[k]);
-    h.corridor = summarize(corridors[k]);
-  }
+  for (size_t k = 0; k < out.size(); ++k) finish_headline(values[k], &out[k]);
   // Families in the order they first appear, then occlusion levels.
   std::map<std::string, size_t> family_order;
   for (const Headline& h : out) family_order.emplace(h.family, family_order.size());

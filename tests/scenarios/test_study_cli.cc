@@ -8,9 +8,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -162,8 +165,7 @@ TEST(StudyCli, SigkillMidStudyThenRerunGivesSameResults) {
     FAIL() << "3 runs did not finish within 2 minutes, or one failed:\n" << read_file(log);
   }
   // Freeze the driver and its workers, so that none starts or finishes between the count below
-  // and the kill; then the driver dies, and its workers must die with it (they were stopped:
-  // only the death signal the driver arranged ends them).
+  // and the kill; then the driver dies, and its workers must die with it.
   // (Stopped between reaping one worker and starting the next, it may have none: let it go on.)
   std::vector<pid_t> workers;
   for (int attempt = 0; attempt < 500 && workers.empty(); ++attempt) {
@@ -180,6 +182,10 @@ TEST(StudyCli, SigkillMidStudyThenRerunGivesSameResults) {
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << read_file(log);
+  // Let the workers go on: those with the death signal are already killed; one stopped between
+  // its fork and setting the death signal now sees its parent gone and exits; a worker that
+  // outlived the driver would finish its run and show up below.
+  for (pid_t w : workers) kill(w, SIGCONT);
   EXPECT_GE(before, 3);
   ASSERT_LT(before, 8) << "the study finished before it could be killed";
   EXPECT_FALSE(workers.empty()) << "no worker was running at the kill";
@@ -351,9 +357,62 @@ TEST(StudyCli, ReportPageHasInlinedPlotsAndTables) {
     EXPECT_EQ(csv.rfind("series,", 0), 0u) << f;
     EXPECT_GT(lines(csv), 1) << f;
   }
-  // The mae_l2 table: zero-velocity at 0.0 occlusion, two seeds per cell.
-  const std::string mae = read_file(d + "/out/report/mae_l2_vs_horizon.csv");
-  EXPECT_NE(mae.find("\"zero-velocity, occlusion 0.0\",80,2,"), std::string::npos) << mae;
+  // The mae_l2 table against results.csv: per forecaster, occlusion level and horizon, the mean
+  // of the two seeds and its 95 % Student-t interval (1 degree of freedom: t = tan(0.475 pi)).
+  std::map<std::string, std::vector<double>> cells;  // "forecaster, occlusion R|horizon"
+  {
+    std::istringstream in(read_file(d + "/out/results.csv"));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line,
+              "run,occlusion.0.rate,forecaster.type,seed,metric,horizon_ms,joint_group,value");
+    while (std::getline(in, line)) {
+      std::vector<std::string> c;
+      std::istringstream l(line);
+      for (std::string cell; std::getline(l, cell, ',');) c.push_back(cell);
+      if (c.size() == 8 && c[4] == "mae_l2" && c[6] == "all")
+        cells[c[2] + ", occlusion " + c[1] + "|" + c[5]].push_back(std::stod(c[7]));
+    }
+  }
+  const double t = std::tan(0.475 * M_PI);
+  std::istringstream table(read_file(d + "/out/report/mae_l2_vs_horizon.csv"));
+  std::string row;
+  std::getline(table, row);
+  EXPECT_EQ(row, "series,forecast horizon (ms),n,mean,ci95_low,ci95_high");
+  int rows = 0;
+  std::string html_zero_velocity_04;  // the page's row for zero velocity at 0.4, 80 ms
+  while (std::getline(table, row)) {
+    ++rows;
+    const size_t close = row.find("\",");
+    ASSERT_EQ(row[0], '"') << row;
+    ASSERT_NE(close, std::string::npos) << row;
+    const std::string series = row.substr(1, close - 1);
+    int horizon = 0, n = 0;
+    double mean = 0, lo = 0, hi = 0;
+    ASSERT_EQ(
+        std::sscanf(row.c_str() + close + 2, "%d,%d,%lf,%lf,%lf", &horizon, &n, &mean, &lo, &hi), 5)
+        << row;
+    const std::vector<double>& v = cells[series + "|" + std::to_string(horizon)];
+    ASSERT_EQ(v.size(), 2u) << row;
+    EXPECT_EQ(n, 2) << row;
+    const double m = (v[0] + v[1]) / 2, half = t * std::abs(v[0] - v[1]) / 2;
+    const double tol = 1e-5 * (std::abs(m) + half) + 1e-9;  // 6 significant digits
+    EXPECT_NEAR(mean, m, tol) << row;
+    // The report's t quantiles are given to 3 decimals (12.706).
+    const double ci_tol = tol + half * 0.0005 / t;
+    EXPECT_NEAR(lo, m - half, ci_tol) << row;
+    EXPECT_NEAR(hi, m + half, ci_tol) << row;
+    if (series == "zero-velocity, occlusion 0.4" && horizon == 80) {
+      char cell[160];
+      std::snprintf(cell, sizeof(cell), "<td>2</td><td>%g</td><td>[%g, %g]</td>", mean, lo, hi);
+      html_zero_velocity_04 =
+          std::string("<td>zero velocity, 40 % joint dropout</td><td>80</td>") + cell;
+    }
+  }
+  EXPECT_EQ(rows, int(cells.size()));  // every cell of results.csv is in the table
+  // The page's table shows the same numbers.
+  ASSERT_FALSE(html_zero_velocity_04.empty());
+  EXPECT_NE(page.find(html_zero_velocity_04), std::string::npos) << html_zero_velocity_04;
 }
 
 }  // namespace

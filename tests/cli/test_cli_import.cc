@@ -52,8 +52,8 @@ TEST(CliImport, ConvertWritesAnMclip) {
 
   // Mirrored: every frame's joints are those of the unmirrored clip's partner joints (names
   // _L <-> _R) reflected in a vertical plane. A reflection keeps heights and distances and
-  // reverses handedness; the unmirrored clip itself (a walk's left and right limbs are half a
-  // stride apart) satisfies none of this.
+  // reverses handedness; the unmirrored clip (a walk's left and right limbs are half a stride
+  // apart) keeps neither heights nor distances.
   const Skeleton& s = plain.skeleton;
   std::vector<int> partner(size_t(s.num_joints()));
   int pairs = 0;
@@ -74,9 +74,11 @@ TEST(CliImport, ConvertWritesAnMclip) {
     return int(std::find(s.joints.begin(), s.joints.end(), name) - s.joints.begin());
   };
   const int head = joint("Head"), hand_l = joint("Hand_L"), hand_r = joint("Hand_R");
+  const int foot_l = joint("Foot_L"), foot_r = joint("Foot_R");
+  ASSERT_LT(foot_r, s.num_joints());
   ASSERT_LT(head, s.num_joints());
   ASSERT_LT(hand_l, s.num_joints());
-  double max_height = 0, max_distance = 0, max_moved = 0;
+  double max_height = 0, max_distance = 0, max_moved = 0, max_volume = 0;
   for (int f = 0; f < c.num_frames(); ++f) {
     std::vector<Vec3d> q, w;
     clip_frame_world(c, f, &q, nullptr);
@@ -90,18 +92,24 @@ TEST(CliImport, ConvertWritesAnMclip) {
             std::max(max_distance, std::abs((q[size_t(j)] - q[size_t(k)]).norm() -
                                             (pj - w[size_t(partner[size_t(k)])]).norm()));
     }
-    // Hips -> left hand, right hand, head: the mirrored triple has the opposite orientation.
+    // Reversed handedness: the one-sided triple hips -> hand, foot, head of the mirrored clip
+    // is the reflection of the partner side's (a relabelling without the reflection, or any
+    // rotation, keeps the sign).
     const double dm =
-        det3(q[size_t(hand_l)] - q[hips], q[size_t(hand_r)] - q[hips], q[size_t(head)] - q[hips]);
+        det3(q[size_t(hand_l)] - q[hips], q[size_t(foot_l)] - q[hips], q[size_t(head)] - q[hips]);
     const double dp =
-        det3(w[size_t(hand_r)] - w[hips], w[size_t(hand_l)] - w[hips], w[size_t(head)] - w[hips]);
-    EXPECT_NEAR(dm, -dp, 1e-4 + 0.01 * std::abs(dp)) << "frame " << f;
+        det3(w[size_t(hand_r)] - w[hips], w[size_t(foot_r)] - w[hips], w[size_t(head)] - w[hips]);
+    // (Bandai's unequal left and right bones move dm by up to about 5e-5 m^3.)
+    EXPECT_NEAR(dm, -dp, 1.5e-4 + 0.02 * std::abs(dp)) << "frame " << f;
+    max_volume = std::max(max_volume, std::abs(dp));
   }
   // Bandai's left and right bones differ in length by under a millimetre (the mirror keeps
   // each bone's own length).
   EXPECT_LT(max_height, 2e-3) << "a joint's height is not its partner's";
   EXPECT_LT(max_distance, 2e-3) << "the mirror is not an isometry";
   EXPECT_GT(max_moved, 0.2) << "the mirrored clip is the unmirrored one";
+  std::printf("largest hand-foot-head volume %.4f m^3\n", max_volume);
+  EXPECT_GT(max_volume, 20 * 1.5e-4) << "the handedness check needs frames of clear volume";
   // And info reads the result back.
   const CliRun i = run_cli("info " + out);
   ASSERT_EQ(i.status, 0) << i.out;

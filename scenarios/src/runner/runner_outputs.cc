@@ -102,79 +102,94 @@ void finish_metrics(RunState& r) {
   tm.steps = k;
 }
 
-// results.csv (tidy, reproducible, also kept in RunSummary) and, with an output folder, the
-// other files. results.csv is written last: a folder that has it holds a finished run.
-void write_outputs(RunState& r) {
-  const Scenario& s = r.st.s;
-  const RunOptions& opt = r.opt;
-  RunSummary& out = r.out;
-  const MetricAccumulator& M = out.metrics;
-  RunTimings& tm = out.timings;
-  const long k = r.k;
-  // results.csv: tidy and reproducible.
-  const std::string run = opt.run_id.empty() ? s.name : opt.run_id;
+namespace {
+
+// results.csv: tidy and reproducible, one row per metric.
+std::string results_csv(const MetricAccumulator& M, const std::string& run) {
   std::ostringstream csv;
   csv << "run,metric,horizon_ms,joint_group,value\n";
   for (const MetricAccumulator::Row& row : M.rows())
     csv << csv_field(run) << ',' << row.metric << ','
         << (row.horizon_ms >= 0 ? std::to_string(row.horizon_ms) : "") << ',' << row.group << ','
         << format_value(row.value) << '\n';
-  out.results_csv = csv.str();
+  return csv.str();
+}
 
-  if (!opt.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(opt.out_dir, ec);
-    if (ec) throw file_error(opt.out_dir, 0, "cannot create the output folder");
-    std::ostringstream js;
-    js << "{\n  \"run\": " << json_string(run) << ",\n  \"scenario\": " << json_string(s.path)
-       << ",\n  \"task\": " << json_string(task_name(s.robot.task))
-       << ",\n  \"forecaster\": " << json_string(forecaster_name(s.forecaster.kind))
-       << ",\n  \"safety_rule\": " << json_string(safety_rule_name(s.safety.rule))
-       << ",\n  \"clip_split\": "
-       << (r.st.clip_split.empty() ? std::string("null") : json_string(r.st.clip_split))
-       << ",\n  \"seed\": " << s.seed << ",\n  \"steps\": " << k
-       << ",\n  \"success\": " << (out.success ? "true" : "false")
-       << ",\n  \"task_time_s\": " << json_number(out.success ? out.task_time_s : NAN)
-       << ",\n  \"metrics\": [";
-    bool first = true;
-    for (const MetricAccumulator::Row& row : M.rows()) {
-      js << (first ? "\n" : ",\n") << "    {\"metric\": " << json_string(row.metric)
-         << ", \"horizon_ms\": " << (row.horizon_ms >= 0 ? std::to_string(row.horizon_ms) : "null")
-         << ", \"joint_group\": " << json_string(row.group)
-         << ", \"value\": " << json_number(row.value) << ", \"count\": " << row.count << "}";
-      first = false;
-    }
-    js << "\n  ],\n  \"contacts\": [";
-    first = true;
-    for (const ContactEvent& e : r.contacts.events()) {
-      js << (first ? "\n" : ",\n") << "    {\"start_ms\": " << json_number(e.start_s * 1000)
-         << ", \"duration_ms\": " << json_number(e.duration_s * 1000)
-         << ", \"class\": " << json_string(contact_class_name(e.cls))
-         << ", \"region\": " << json_string(e.region)
-         << ", \"zone\": " << (e.zone ? "true" : "false")
-         << ", \"speed_mps\": " << json_number(e.speed_mps)
-         << ", \"depth_m\": " << json_number(e.depth_m) << "}";
-      first = false;
-    }
-    js << (first ? "]\n}\n" : "\n  ]\n}\n");
-    std::ostringstream tcsv;
-    tcsv << "stage,seconds,calls,ms_per_call\n";
-    for (const auto& [stage, sec] : tm.seconds) {
-      const long c = tm.calls[stage];
-      tcsv << stage << ',' << format_value(sec) << ',' << c << ','
-           << format_value(c > 0 ? 1000 * sec / double(c) : 0) << '\n';
-    }
-    tcsv << "total," << format_value(tm.total_s) << ',' << k << ','
-         << format_value(k > 0 ? 1000 * tm.total_s / double(k) : 0) << '\n';
-    tcsv << "real_time_factor," << format_value(tm.total_s > 0 ? out.simulated_s / tm.total_s : 0)
-         << ",,\n";
-    write_file_atomically((fs::path(opt.out_dir) / "masks.csv").string(), r.masks.str());
-    write_file_atomically((fs::path(opt.out_dir) / "trace.csv").string(), r.trace.str());
-    write_file_atomically((fs::path(opt.out_dir) / "timings.csv").string(), tcsv.str());
-    write_file_atomically((fs::path(opt.out_dir) / "summary.json").string(), js.str());
-    // Last: a folder with results.csv is a finished run.
-    write_file_atomically((fs::path(opt.out_dir) / "results.csv").string(), out.results_csv);
+// summary.json: the run's identity, its metrics with their counts, its contact events.
+std::string summary_json(const RunState& r, const std::string& run) {
+  const Scenario& s = r.st.s;
+  const RunSummary& out = r.out;
+  std::ostringstream js;
+  js << "{\n  \"run\": " << json_string(run) << ",\n  \"scenario\": " << json_string(s.path)
+     << ",\n  \"task\": " << json_string(task_name(s.robot.task))
+     << ",\n  \"forecaster\": " << json_string(forecaster_name(s.forecaster.kind))
+     << ",\n  \"safety_rule\": " << json_string(safety_rule_name(s.safety.rule))
+     << ",\n  \"clip_split\": "
+     << (r.st.clip_split.empty() ? std::string("null") : json_string(r.st.clip_split))
+     << ",\n  \"seed\": " << s.seed << ",\n  \"steps\": " << r.k
+     << ",\n  \"success\": " << (out.success ? "true" : "false")
+     << ",\n  \"task_time_s\": " << json_number(out.success ? out.task_time_s : NAN)
+     << ",\n  \"metrics\": [";
+  bool first = true;
+  for (const MetricAccumulator::Row& row : out.metrics.rows()) {
+    js << (first ? "\n" : ",\n") << "    {\"metric\": " << json_string(row.metric)
+       << ", \"horizon_ms\": " << (row.horizon_ms >= 0 ? std::to_string(row.horizon_ms) : "null")
+       << ", \"joint_group\": " << json_string(row.group)
+       << ", \"value\": " << json_number(row.value) << ", \"count\": " << row.count << "}";
+    first = false;
   }
+  js << "\n  ],\n  \"contacts\": [";
+  first = true;
+  for (const ContactEvent& e : r.contacts.events()) {
+    js << (first ? "\n" : ",\n") << "    {\"start_ms\": " << json_number(e.start_s * 1000)
+       << ", \"duration_ms\": " << json_number(e.duration_s * 1000)
+       << ", \"class\": " << json_string(contact_class_name(e.cls))
+       << ", \"region\": " << json_string(e.region) << ", \"zone\": " << (e.zone ? "true" : "false")
+       << ", \"speed_mps\": " << json_number(e.speed_mps)
+       << ", \"depth_m\": " << json_number(e.depth_m) << "}";
+    first = false;
+  }
+  js << (first ? "]\n}\n" : "\n  ]\n}\n");
+  return js.str();
+}
+
+// timings.csv: seconds and calls per stage, the total per step and the real-time factor.
+std::string timings_csv(const RunTimings& tm, long k, double simulated_s) {
+  std::ostringstream tcsv;
+  tcsv << "stage,seconds,calls,ms_per_call\n";
+  for (const auto& [stage, sec] : tm.seconds) {
+    const auto c_it = tm.calls.find(stage);
+    const long c = c_it == tm.calls.end() ? 0 : c_it->second;
+    tcsv << stage << ',' << format_value(sec) << ',' << c << ','
+         << format_value(c > 0 ? 1000 * sec / double(c) : 0) << '\n';
+  }
+  tcsv << "total," << format_value(tm.total_s) << ',' << k << ','
+       << format_value(k > 0 ? 1000 * tm.total_s / double(k) : 0) << '\n';
+  tcsv << "real_time_factor," << format_value(tm.total_s > 0 ? simulated_s / tm.total_s : 0)
+       << ",,\n";
+  return tcsv.str();
+}
+
+}  // namespace
+
+// results.csv (tidy, reproducible, also kept in RunSummary) and, with an output folder, the
+// other files. results.csv is written last: a folder that has it holds a finished run.
+void write_outputs(RunState& r) {
+  const RunOptions& opt = r.opt;
+  const std::string run = opt.run_id.empty() ? r.st.s.name : opt.run_id;
+  r.out.results_csv = results_csv(r.out.metrics, run);
+  if (opt.out_dir.empty()) return;
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (ec) throw file_error(opt.out_dir, 0, "cannot create the output folder");
+  const fs::path dir(opt.out_dir);
+  write_file_atomically((dir / "masks.csv").string(), r.masks.str());
+  write_file_atomically((dir / "trace.csv").string(), r.trace.str());
+  write_file_atomically((dir / "timings.csv").string(),
+                        timings_csv(r.out.timings, r.k, r.out.simulated_s));
+  write_file_atomically((dir / "summary.json").string(), summary_json(r, run));
+  // Last: a folder with results.csv is a finished run.
+  write_file_atomically((dir / "results.csv").string(), r.out.results_csv);
 }
 
 }  // namespace motron::scenarios::runner

@@ -315,7 +315,12 @@ std::vector<ParetoPoint> pareto_points(const Study& st, const std::vector<Row>& 
     const std::string value = st.runs[size_t(run)].values[size_t(field)];
     size_t k = 0;
     while (k < out.size() && !(out[k].series == series && out[k].value == value)) ++k;
-    if (k == out.size()) out.push_back({series, value});
+    if (k == out.size()) {
+      ParetoPoint fresh;
+      fresh.series = series;
+      fresh.value = value;
+      out.push_back(fresh);
+    }
     auto get = [&](const char* name) {
       auto it = m.find(name);
       return it == m.end() ? 0.0 : it->second;

@@ -27,6 +27,43 @@ std::string json_number(double v) {
   return std::isfinite(v) ? format_value(v) : "null";
 }
 
+// Contact events by who caused them (docs/scenarios.md, "Contacts and separation"): outside
+// the collaborative zone by class, inside it all together with their worst speed. A speed
+// maximum is 0 without such events, and a robot moving away counts as 0.
+void set_contact_metrics(const ContactLog& contacts, MetricAccumulator* M) {
+  long robot_caused = 0, human_caused = 0, zone = 0;
+  double robot_speed = 0, zone_speed = 0;
+  for (const ContactEvent& e : contacts.events()) {
+    if (e.zone) {
+      ++zone;
+      zone_speed = std::max(zone_speed, e.speed_mps);
+    } else if (e.cls == ContactClass::kRobotCaused) {
+      ++robot_caused;
+      robot_speed = std::max(robot_speed, e.speed_mps);
+    } else {
+      ++human_caused;
+    }
+  }
+  M->set("robot_caused_contacts", -1, "body", double(robot_caused));
+  M->set("robot_caused_contact_speed_max", -1, "body", robot_speed);
+  M->set("human_caused_contacts", -1, "body", double(human_caused));
+  M->set("zone_contacts", -1, "zone", double(zone));
+  M->set("zone_contact_speed_max", -1, "zone", zone_speed);
+}
+
+// Whether and when the task succeeded, and a task with cycles' productivity.
+void set_task_metrics(const RunState& r, MetricAccumulator* M) {
+  M->set("task_success", -1, "task", r.out.success ? 1 : 0);
+  M->set("task_time_s", -1, "task", r.out.success ? r.out.task_time_s : NAN);
+  // Productivity of a task with cycles (workcell): completed cycles per minute of the run, which
+  // ends at the last cycle when the task succeeds.
+  if (const int cycles = r.st.task->cycles_done(); cycles >= 0) {
+    const double run_s = r.out.success ? r.out.task_time_s : r.out.simulated_s;
+    M->set("cycles_done", -1, "task", double(cycles));
+    M->set("cycles_per_min", -1, "task", run_s > 0 ? 60.0 * cycles / run_s : 0.0);
+  }
+}
+
 }  // namespace
 
 // The figures of the whole run, set once after the last step (the per-step ones were added as
@@ -41,27 +78,7 @@ void finish_metrics(RunState& r) {
         std::isfinite(y.min_dist_any) ? y.min_dist_any : kProximityMargin);
   M.set("contact_steps", -1, "body", double(y.contact_steps));
   M.set("contact_events", -1, "body", double(y.contact_events));
-  // Contact events by who caused them (docs/scenarios.md, "Contacts and separation"): outside
-  // the collaborative zone by class, inside it all together with their worst speed. A speed
-  // maximum is 0 without such events, and a robot moving away counts as 0.
-  long robot_caused = 0, human_caused = 0, zone = 0;
-  double robot_speed = 0, zone_speed = 0;
-  for (const ContactEvent& e : r.contacts.events()) {
-    if (e.zone) {
-      ++zone;
-      zone_speed = std::max(zone_speed, e.speed_mps);
-    } else if (e.cls == ContactClass::kRobotCaused) {
-      ++robot_caused;
-      robot_speed = std::max(robot_speed, e.speed_mps);
-    } else {
-      ++human_caused;
-    }
-  }
-  M.set("robot_caused_contacts", -1, "body", double(robot_caused));
-  M.set("robot_caused_contact_speed_max", -1, "body", robot_speed);
-  M.set("human_caused_contacts", -1, "body", double(human_caused));
-  M.set("zone_contacts", -1, "zone", double(zone));
-  M.set("zone_contact_speed_max", -1, "zone", zone_speed);
+  set_contact_metrics(r.contacts, &M);
   M.set("time_below_separation_s", -1, "body", r.contacts.time_below_separation_s());
   M.set("corridor_blocking_s", -1, "robot", r.tally.corridor_s);
   M.set("protective_stops", -1, "robot", double(y.stops));
@@ -78,15 +95,7 @@ void finish_metrics(RunState& r) {
       M.set("risk_bin_violations", -1, kBinNames[b], double(y.bin_violations[b]));
     }
   }
-  M.set("task_success", -1, "task", r.out.success ? 1 : 0);
-  M.set("task_time_s", -1, "task", r.out.success ? r.out.task_time_s : NAN);
-  // Productivity of a task with cycles (workcell): completed cycles per minute of the run, which
-  // ends at the last cycle when the task succeeds.
-  if (const int cycles = r.st.task->cycles_done(); cycles >= 0) {
-    const double run_s = r.out.success ? r.out.task_time_s : r.out.simulated_s;
-    M.set("cycles_done", -1, "task", double(cycles));
-    M.set("cycles_per_min", -1, "task", run_s > 0 ? 60.0 * cycles / run_s : 0.0);
-  }
+  set_task_metrics(r, &M);
   M.set("simulated_s", -1, "task", r.out.simulated_s);
   M.set("forecast_queries", -1, "forecast", double(y.queries));
   M.set("padded_queries", -1, "forecast", double(y.padded_queries));

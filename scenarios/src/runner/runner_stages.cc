@@ -66,13 +66,10 @@ void read_distances(RunState& r) {
   y.in_contact = c.contact_body;
 }
 
-// What the sensor captures now: the true pose degraded by the occlusion stack, its mask
-// recorded (masks.csv, visible fraction). What it delivers is the capture of latency_steps
-// control periods ago (T_r, safety.reaction_ms): a dropped frame is replaced by the previous
-// delivery, the observed joints are placed in the world, and each joint's last sighting (place
-// and capture time) is kept for the safety rules and a forecaster-less target.
-void sense(RunState& r) {
-  StageTimer timer{&r.out.timings, "occlusion"};
+namespace {
+
+// The capture of this step into its pipeline slot, its mask recorded.
+void capture(RunState& r) {
   const Skeleton& skel = r.st.clip.skeleton;
   const int J = skel.num_joints();
   const int L = r.st.latency_steps;
@@ -105,8 +102,13 @@ void sense(RunState& r) {
   }
   r.masks << r.k << ',' << format_value(r.t * 1000) << ',' << (cap.dropped ? 1 : 0) << ',' << mask
           << '\n';
+}
 
-  if (r.k < L) return;  // the first capture is still on its way
+// The capture of latency_steps ago delivered (r.k >= latency_steps).
+void deliver(RunState& r) {
+  const Skeleton& skel = r.st.clip.skeleton;
+  const int J = skel.num_joints();
+  const int L = r.st.latency_steps;
   const Observation& in = r.pipeline[size_t((r.k - L) % (L + 1))];
   Observation& obs = r.obs;
   obs.time_s = in.time_s;
@@ -138,6 +140,20 @@ void sense(RunState& r) {
         r.last_seen_time[size_t(j)] = obs.time_s;
         r.seen_once[size_t(j)] = 1;
       }
+}
+
+}  // namespace
+
+// What the sensor captures now: the true pose degraded by the occlusion stack, its mask
+// recorded (masks.csv, visible fraction). What it delivers is the capture of latency_steps
+// control periods ago (T_r, safety.reaction_ms): a dropped frame is replaced by the previous
+// delivery, the observed joints are placed in the world, and each joint's last sighting (place
+// and capture time) is kept for the safety rules and a forecaster-less target.
+void sense(RunState& r) {
+  StageTimer timer{&r.out.timings, "occlusion"};
+  capture(r);
+  if (r.k < r.st.latency_steps) return;  // the first capture is still on its way
+  deliver(r);
 }
 
 // The forecaster in the loop: fed every step (a lost frame as observe_dropped, so model frames

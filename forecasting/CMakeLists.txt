@@ -7,6 +7,7 @@ add_library(motron_forecasting
   src/atomic_file.cc
   src/io/binary_io.cc
   src/io/json_string.cc
+  src/io/file_bytes.cc
   src/clip_ops.cc
   src/clip_sequence.cc
   src/clip_io.cc

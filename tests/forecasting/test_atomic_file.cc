@@ -10,6 +10,7 @@
 #include "../test_util.h"
 #include "motron/atomic_file.h"
 #include "motron/error.h"
+#include "motron/io/file_bytes.h"
 
 namespace motron {
 namespace {
@@ -114,6 +115,25 @@ TEST(AtomicFile, WholeFileWriteReplacesTheTarget) {
   EXPECT_EQ(test::read_file(dir + "/a.txt"), std::string("two\0", 4));
   EXPECT_EQ(test::read_file(dir + "/b.bin"), "xyz");
   EXPECT_EQ(files_in(dir), 2);
+}
+
+// The reader beside the writer (motron/io/file_bytes.h): every byte back, NUL and CR included;
+// a missing file is an error naming it and what it was, or "" for the tolerant variant.
+TEST(FileBytes, ReadsEveryByteAndNamesAMissingFile) {
+  const std::string dir = test::scratch_dir("file_bytes");
+  const std::string bytes("a\0b\r\nc\xff", 7);
+  write_file_atomically(dir + "/x.bin", bytes);
+  EXPECT_EQ(read_file_bytes(dir + "/x.bin"), bytes);
+  EXPECT_EQ(read_file_bytes_if_present(dir + "/x.bin"), bytes);
+  write_file_atomically(dir + "/empty", "");
+  EXPECT_EQ(read_file_bytes(dir + "/empty"), "");
+  try {
+    read_file_bytes(dir + "/missing.ckpt", "checkpoint");
+    ADD_FAILURE() << "no error for a missing file";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir + "/missing.ckpt: cannot open checkpoint");
+  }
+  EXPECT_EQ(read_file_bytes_if_present(dir + "/missing.ckpt"), "");
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "motron/atomic_file.h"
 #include "motron/error.h"
 #include "motron/io/binary_io.h"
+#include "motron/io/file_bytes.h"
 #include "motron/model/config_fields.h"
 
 namespace motron {
@@ -302,12 +303,6 @@ void read_training_state(BinaryReader& r, Checkpoint& c) {
 
 // ---------------------------------------------------------------- header and trailer
 
-std::string read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw file_error(path, 0, "cannot open checkpoint");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // Versions 1 to 3 end in the same CRC-32 trailer, of every byte before it.
 void check_crc(const std::string& path, const std::string& buf) {
   const size_t size = buf.size();
@@ -415,7 +410,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& ckpt) {
 }
 
 Checkpoint load_checkpoint(const std::string& path) {
-  const std::string buf = read_file_bytes(path);
+  const std::string buf = read_file_bytes(path, "checkpoint");
   const Envelope env = check_envelope(path, buf);
   BinaryReader r(buf.data(), buf.size(), path, "checkpoint");
   r.seek(kHeaderSize);

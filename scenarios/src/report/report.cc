@@ -40,7 +40,7 @@ struct Row {
 std::vector<Row> read_results(const Study& st, const std::string& dir) {
   std::map<std::string, int> index;
   for (const StudyRun& r : st.runs) index[r.id] = r.index;
-  std::istringstream in(read_file_bytes((fs::path(dir) / "results.csv").string()));
+  std::istringstream in(read_file_bytes_if_present((fs::path(dir) / "results.csv").string()));
   std::string line;
   std::getline(in, line);
   std::vector<Row> rows;
@@ -521,7 +521,7 @@ std::string video_section(const Study& st, const std::string& dir, const ReportO
     h << "<p>No video: " << (o.video ? "rendering failed" : "rendering is off") << ".</p>";
   if (!sheet.empty() && fs::exists(sheet))
     h << "<img class=sheet alt=\"contact sheet\" src=\"data:image/png;base64,"
-      << base64(read_file_bytes(sheet)) << "\">";
+      << base64(read_file_bytes_if_present(sheet)) << "\">";
   h << "</div>\n";
   return h.str();
 }
@@ -839,7 +839,7 @@ std::string write_report(const ReportOptions& o) {
       const std::string svg = (rdir / (p.name + ".svg")).string();
       if (!p.series.empty()) {
         gnuplot_svg(p, svg);
-        b64 = base64(read_file_bytes(svg));
+        b64 = base64(read_file_bytes_if_present(svg));
       }
       if (p.name != figure.name)
         write_file_atomically((rdir / (p.name + ".csv")).string(), plot_table_csv(p));

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "motron/io/file_bytes.h"
+
 namespace motron::scenarios::report {
 
 // Mean and 95% Student-t interval of a cell's values (n = 1: lo = hi = mean).
@@ -92,7 +94,6 @@ std::string plot_table_html(const PlotSpec& plot);
 
 std::string base64(const std::string& bytes);
 std::string html_escape(const std::string& s);
-std::string read_file_bytes(const std::string& path);
 std::string number_text(double v);
 
 }  // namespace motron::scenarios::report

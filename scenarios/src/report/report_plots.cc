@@ -248,7 +248,7 @@ void gnuplot_svg(const PlotSpec& p, const std::string& svg_path) {
   const int st = pclose(pipe);
   std::ofstream(svg_path.substr(0, svg_path.size() - 4) + ".gp") << script;
   if (st != 0) {
-    const std::string log = read_file_bytes(svg_path + ".log");
+    const std::string log = read_file_bytes_if_present(svg_path + ".log");
     throw Error(
         "report: gnuplot failed for " + svg_path +
         (st == 127 << 8 ? " (gnuplot is not installed: apt-get install gnuplot-nox)" : ": " + log));
@@ -505,13 +505,6 @@ std::string html_escape(const std::string& s) {
       out += c;
   }
   return out;
-}
-
-std::string read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace motron::scenarios::report

@@ -9,6 +9,7 @@
 
 #include "motron/clip_ops.h"
 #include "motron/error.h"
+#include "motron/io/file_bytes.h"
 #include "motron/scenarios/runner/run_metrics.h"
 #include "motron/scenarios/scene/mjcf_text.h"
 #include "motron/sim/mjcf_humanoid.h"
@@ -44,14 +45,6 @@ void make_human_geoms_kinematic(tinyxml2::XMLElement* e) {
   }
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw file_error(path, 0, "cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // True when `body` is `root` or below it in the kinematic tree (body 0, the world, is below
 // nothing).
 bool in_subtree(const mjModel* m, int body, int root) {
@@ -74,7 +67,7 @@ std::string load_human(const Scenario& s, const Clip& clip, tinyxml2::XMLDocumen
     doc->Parse(xml.c_str());
     return ho.prefix;
   }
-  const std::string xml = read_text(s.human.humanoid);
+  const std::string xml = read_file_bytes(s.human.humanoid);
   if (doc->Parse(xml.c_str()) != tinyxml2::XML_SUCCESS)
     throw file_error(s.human.humanoid, doc->ErrorLineNum(),
                      std::string("human.humanoid: ") + doc->ErrorStr());
@@ -103,7 +96,7 @@ tinyxml2::XMLElement* prepare_scene(const Scenario& s, tinyxml2::XMLDocument* do
 // scenario's base pose for the arm's tasks. Returns that body's name, the robot's base.
 std::string merge_robot(const Scenario& s, tinyxml2::XMLDocument* doc) {
   tinyxml2::XMLDocument rdoc;
-  const std::string rtext = read_text(s.robot.model);
+  const std::string rtext = read_file_bytes(s.robot.model);
   if (rdoc.Parse(rtext.c_str()) != tinyxml2::XML_SUCCESS)
     throw file_error(s.robot.model, rdoc.ErrorLineNum(),
                      std::string("robot.model: ") + rdoc.ErrorStr());

@@ -14,6 +14,7 @@
 #include "motron/atomic_file.h"
 #include "motron/config/yaml_fields.h"
 #include "motron/error.h"
+#include "motron/io/file_bytes.h"
 #include "motron/model/checkpoint.h"
 #include "motron/scenarios/scenario/scenario_yaml.h"
 
@@ -37,13 +38,6 @@ std::string flow_text(const YAML::Node& n) {
   YAML::Emitter e;
   e << YAML::Flow << n;
   return e.c_str();
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string loc(const std::string& file, long line) {
@@ -607,7 +601,7 @@ Study load_study_plan(const std::string& dir) {
   const std::string p = (fs::path(dir) / "plan.yaml").string();
   if (!fs::exists(p))
     throw Error(dir + ": not a study folder (no plan.yaml; `motron-sim study` writes it)");
-  return parse_study_plan(read_text(p), p);
+  return parse_study_plan(read_file_bytes_if_present(p), p);
 }
 
 // ---- shards ----
@@ -695,7 +689,8 @@ std::string combined_results_csv(const Study& study, const std::string& dir) {
   out += ",metric,horizon_ms,joint_group,value\n";
   for (const StudyRun& r : study.runs) {
     if (!run_finished(dir, r)) continue;
-    std::istringstream in(read_text((fs::path(run_dir(dir, r)) / "results.csv").string()));
+    std::istringstream in(
+        read_file_bytes_if_present((fs::path(run_dir(dir, r)) / "results.csv").string()));
     std::string line;
     std::getline(in, line);  // header
     const std::string prefix = csv_cell(r.id) + swept_cells(r) + ",";
@@ -716,7 +711,7 @@ std::string runs_index_csv(const Study& study, const std::string& dir) {
       status = "done";
       exit = "0";
     } else if (fs::exists(err)) {
-      const std::string text = read_text(err.string());
+      const std::string text = read_file_bytes_if_present(err.string());
       status = "failed";
       exit = error_field(text, "exit");
       detail = error_field(text, "error");

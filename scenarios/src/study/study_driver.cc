@@ -20,6 +20,7 @@
 
 #include "motron/atomic_file.h"
 #include "motron/error.h"
+#include "motron/io/file_bytes.h"
 
 namespace motron::scenarios {
 
@@ -32,13 +33,6 @@ using Clock = std::chrono::steady_clock;
 volatile sig_atomic_t g_stop = 0;
 void on_stop_signal(int) {
   g_stop = 1;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string self_exe() {
@@ -122,7 +116,7 @@ std::string status_text(int status) {
 // error.txt of a failed run: key: value lines, then the run's last output lines.
 void record_failure(const std::string& rdir, const StudyRun& r, int status,
                     const std::vector<std::string>& cmd) {
-  const std::string log = read_text((fs::path(rdir) / "log.txt").string());
+  const std::string log = read_file_bytes_if_present((fs::path(rdir) / "log.txt").string());
   const std::vector<std::string> tail = last_lines(log, 20);
   std::string error = tail.empty() ? "no output" : tail.back();
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
@@ -230,7 +224,7 @@ void prepare_study_dir(const Study& study, const std::string& dir) {
   if (ec) throw Error(dir + ": cannot create the study folder: " + ec.message());
   const std::string plan = (fs::path(dir) / "plan.yaml").string();
   if (fs::exists(plan)) {
-    const Study old = parse_study_plan(read_text(plan), plan);
+    const Study old = parse_study_plan(read_file_bytes_if_present(plan), plan);
     if (!same_plan(old, study))
       throw Error(dir + " holds a different study (" + old.name + ", " +
                   std::to_string(old.runs.size()) +
@@ -249,7 +243,7 @@ std::string remove_stale_study(const Study& study, const std::string& dir) {
   if (!fs::exists(plan)) return "";
   // Only a plan of the same study name is replaced: a folder that holds another study (a
   // user's --out pointing at their own study) or no readable plan is refused, not emptied.
-  const Study old = parse_study_plan(read_text(plan), plan);
+  const Study old = parse_study_plan(read_file_bytes_if_present(plan), plan);
   if (old.name != study.name)
     throw Error(dir + " holds another study (" + old.name + ", " + std::to_string(old.runs.size()) +
                 " runs; see its plan.yaml): use another --out folder, or delete it");
@@ -325,7 +319,7 @@ void judge_worker(const Pool& pool, const Worker& w, int status, StudyOutcome* o
   if (out->interrupted && !run_finished(pool.opt.out_dir, *w.run)) return;
   ++out->failed;
   record_failure(rdir, *w.run, status, run_command(pool.study, *w.run, pool.exe, rdir));
-  const std::string err = read_text((fs::path(rdir) / "error.txt").string());
+  const std::string err = read_file_bytes_if_present((fs::path(rdir) / "error.txt").string());
   const size_t a = err.find("error: ");
   progress->finished(
       *w.run, false, sec,

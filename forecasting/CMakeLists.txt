@@ -8,6 +8,7 @@ add_library(motron_forecasting
   src/io/binary_io.cc
   src/io/json_string.cc
   src/io/file_bytes.cc
+  src/io/number_text.cc
   src/clip_ops.cc
   src/clip_sequence.cc
   src/clip_io.cc
@@ -24,6 +25,7 @@ target_sources(motron_forecasting PRIVATE
   src/model/config_fields.cc
   src/model/checkpoint.cc
   src/model/checkpoint_average.cc
+  src/model/model_export.cc
   src/model/train_rng.cc
   src/model/training_batch.cc
   src/model/model_setup.cc

@@ -1,4 +1,5 @@
-# Importers, MJCF generation, MuJoCo replay, occlusion and robots. Depends on MuJoCo.
+# Importers and writers of mocap (BVH, H3.6M text, .npz), MJCF humanoid generation, MuJoCo replay
+# and training-data loading (motron_sim); the runs behind the data verbs (motron_sim_runs). MuJoCo.
 # libzip (Debian libzip-dev, through pkg-config) writes and reads .npz archives (npz_io.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET GLOBAL libzip)

@@ -13,6 +13,7 @@
 #include "motron/eval/baselines.h"
 #include "motron/eval/evaluator.h"
 #include "motron/eval/motron_forecaster.h"
+#include "motron/io/number_text.h"
 #include "motron/metrics/metric_table.h"
 #include "motron/model/checkpoint.h"
 #include "motron/sim/eval_data.h"
@@ -22,9 +23,7 @@ namespace motron::sim {
 namespace {
 
 std::string fmt_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
+  return format_g(v, 6);
 }
 
 // Refuses contradictory options; returns whether --occluded-input matters (occluded joints of a

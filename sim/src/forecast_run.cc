@@ -7,6 +7,7 @@
 #include "motron/error.h"
 #include "motron/eval/motron_forecaster.h"
 #include "motron/io/json_string.h"
+#include "motron/io/number_text.h"
 #include "motron/model/checkpoint.h"
 #include "motron/sim/eval_data.h"
 
@@ -15,9 +16,7 @@ namespace motron::sim {
 namespace {
 
 std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
+  return format_g(v, 9);
 }
 
 std::string quat_json(const Quatd& q) {

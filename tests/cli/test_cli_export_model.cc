@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 
 #include "../test_util.h"
 #include "motron/model/checkpoint.h"
@@ -66,6 +67,44 @@ TEST(ModelInfo, ShowsFormatVersionAndIteration) {
   r = test::run_cli("model-info " + legacy("checkpoint_v1_inference.ckpt"));
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("iteration: unknown"), std::string::npos) << r.out;
+}
+
+// --average-with: the weighted average written element by element (a checkpoint and a copy with
+// every parameter doubled, weights 0.25 / 0.75: 1.75 times the first), and the refusals.
+TEST(ExportModel, AverageWithWeighsEveryParameter) {
+  MOTRON_REQUIRE_CLI();
+  const std::string dir = test::scratch_dir("cli_export_average");
+  Checkpoint a = load_checkpoint(legacy("checkpoint_v1_training.ckpt"));
+  Checkpoint b = a;
+  for (TensorBlock& blk : b.params)
+    for (float& v : blk.data) v *= 2.0f;
+  b.training.iteration = 200;
+  save_checkpoint(dir + "/b.ckpt", b);
+  test::CliRun r =
+      test::run_cli("export-model " + legacy("checkpoint_v1_training.ckpt") + " " + dir +
+                    "/avg.ckpt --average-with " + dir + "/b.ckpt --weights 0.25,0.75");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("the average of 2 checkpoints, trained 200 iterations"), std::string::npos)
+      << r.out;
+  const Checkpoint avg = load_checkpoint(dir + "/avg.ckpt");
+  EXPECT_FALSE(avg.has_training_state);
+  ASSERT_EQ(avg.params.size(), a.params.size());
+  for (size_t k = 0; k < a.params.size(); ++k)
+    for (size_t i = 0; i < a.params[k].data.size(); ++i)
+      EXPECT_FLOAT_EQ(avg.params[k].data[i], 1.75f * a.params[k].data[i]) << k << "," << i;
+
+  r = test::run_cli("export-model " + legacy("checkpoint_v1_training.ckpt") + " " + dir +
+                    "/x.ckpt --weights 1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("--weights needs --average-with"), std::string::npos) << r.out;
+  Checkpoint c = a;
+  c.model.horizon += 1;
+  save_checkpoint(dir + "/c.ckpt", c);
+  r = test::run_cli("export-model " + legacy("checkpoint_v1_training.ckpt") + " " + dir +
+                    "/x.ckpt --average-with " + dir + "/c.ckpt");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find(dir + "/c.ckpt: model.horizon differs"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.ckpt"));
 }
 
 }  // namespace

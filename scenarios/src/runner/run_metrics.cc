@@ -1,4 +1,5 @@
 #include "motron/scenarios/runner/run_metrics.h"
+#include "motron/io/number_text.h"
 
 #include <cmath>
 #include <cstdio>
@@ -34,10 +35,7 @@ double MetricAccumulator::value(const std::string& metric, int horizon_ms,
 }
 
 std::string format_value(double v) {
-  if (std::isnan(v)) return "nan";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
+  return format_g(v, 9);
 }
 
 }  // namespace motron::scenarios

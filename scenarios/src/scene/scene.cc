@@ -10,7 +10,7 @@
 #include "motron/clip_ops.h"
 #include "motron/error.h"
 #include "motron/io/file_bytes.h"
-#include "motron/scenarios/runner/run_metrics.h"
+#include "motron/io/number_text.h"
 #include "motron/scenarios/scene/mjcf_text.h"
 #include "motron/sim/mjcf_humanoid.h"
 
@@ -234,8 +234,8 @@ Clip place_clip(const Scenario& s, const Clip& clip) {
     if (frame < 0 || frame > out.num_frames() - 1)
       throw file_error(s.path, 0,
                        "human.cross_time_ms: the clip plays from " +
-                           format_value(-s.human.time_offset_s) + " to " +
-                           format_value(out.duration() - s.human.time_offset_s) +
+                           format_g(-s.human.time_offset_s, 9) + " to " +
+                           format_g(out.duration() - s.human.time_offset_s, 9) +
                            " s of the scenario; the crossing must fall inside");
     std::vector<Quatd> local(size_t(out.num_joints()));
     Vec3d at;

@@ -2,9 +2,12 @@
 // as written, and bytes it must leave alone (printable ASCII, DEL, UTF-8 sequences).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "motron/io/json_string.h"
+#include "motron/io/number_text.h"
 
 namespace motron {
 namespace {
@@ -48,6 +51,19 @@ TEST(JsonString, Utf8BytesPassThroughUnchanged) {
   const std::string utf8 = "Gr\xc3\xbc\xc3\x9f \xe2\x86\x92 \xf0\x9f\x9a\xb6";  // Grüß → 🚶
   EXPECT_EQ(json_string(utf8), "\"" + utf8 + "\"");
   EXPECT_EQ(json_string("\x7f"), "\"\x7f\"");  // DEL needs no escape
+}
+
+// The one number format (number_text.h): printf's %.Ng, NaN of either sign as "nan".
+TEST(FormatG, SignificantDigitsAndNan) {
+  EXPECT_EQ(format_g(1.0 / 3.0, 9), "0.333333333");
+  EXPECT_EQ(format_g(0.1, 9), "0.1");
+  EXPECT_EQ(format_g(static_cast<double>(0.1f), 9), "0.100000001");  // a float round-trips
+  EXPECT_EQ(format_g(123456789.0, 6), "1.23457e+08");
+  EXPECT_EQ(format_g(-2.5e-10, 6), "-2.5e-10");
+  EXPECT_EQ(format_g(0.0, 9), "0");
+  EXPECT_EQ(format_g(std::numeric_limits<double>::quiet_NaN(), 9), "nan");
+  EXPECT_EQ(format_g(-std::numeric_limits<double>::quiet_NaN(), 6), "nan");
+  EXPECT_EQ(format_g(-std::numeric_limits<double>::infinity(), 9), "-inf");
 }
 
 }  // namespace

@@ -94,6 +94,12 @@ elif [ -f "$CURVE" ]; then
   fi
   args+=(--curve-csv "$CURVE" --curve-svg docs/training_curve_h36m.svg --curve-note "$note")
 fi
+# The shipped H3.6M file is a weight average (models/README.md); the curve is its first part's.
+for i in "${!args[@]}"; do
+  if [ "${args[$i]}" = --curve-note ]; then
+    args[$((i + 1))]+=" The curve is the training of the shipped model's first part, iterations 0 to 30,000; the shipped file averages it (weight 0.2) with the third warm restart's iteration 61,000 (0.8), whose logs are ../shared/runs/h36m_restart/train*.log and runs/h36m_restart3.log (models/README.md)."
+  fi
+done
 # The command as run, paths relative to the repository (no machine's absolute paths).
 CMD="bash scripts/results.sh"
 [ -n "$S6_ARG" ] && CMD+=" $(rel "$S6_ARG")"

@@ -1,6 +1,8 @@
 // Off-screen rendering of the stick humanoid with forecast ghosts (OSMesa, llvmpipe).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -268,12 +270,20 @@ TEST(RenderScene, VisibleOpacityGrowsWithProbability) {
     f.horizons[0].modes[0].probability = p;
     const double change = mean_change(r.render(s.data.get(), &f));
     EXPECT_GT(change, previous + 1.0) << "p = " << p;
-    // The blend is linear in the visible opacity: change / change_at_0.95 = 0.95 p / 0.95.
-    // A ghost's own overlapping capsules blend twice, which raises the ratio by up to 10 %: allow
-    // 25 % of p (an invisible ghost, ratio 0, or one at full opacity, ratio 1, fails at every p).
-    std::printf("p = %.2f: change %.2f of %.2f, ratio %.3f\n", p, change, at_full,
-                change / at_full);
-    EXPECT_NEAR(change / at_full, p, 0.25 * p) << "p = " << p;
+    // The blend is linear in the visible opacity o = 0.95 p: a pixel covered once changes by
+    // o / 0.95 = p of its full-opacity change. Where two of the ghost's own capsules overlap it
+    // blends twice: (1 - (1 - o)^2) / (1 - 0.05^2) of it, more than p. So the ratio lies between p
+    // (no overlap) and that double-blend value, and measured builds differ in how much of the
+    // ghost overlaps (p = 0.1: 0.110 in Release, 0.131 under the sanitizers, i.e. 12 % and 38 %
+    // of the way). Bound: at most halfway to the double blend, at least p less 0.02 for edges. An
+    // invisible ghost (0), one at full opacity (1) or an opacity floor of 0.15 (0.179 at p = 0.1;
+    // the bound is 0.141) fails.
+    const double twice = (1 - std::pow(1 - 0.95 * p, 2)) / (1 - 0.05 * 0.05);
+    const double ratio = change / at_full;
+    std::printf("p = %.2f: change %.2f of %.2f, ratio %.3f (double blend %.3f)\n", p, change,
+                at_full, ratio, twice);
+    EXPECT_GE(ratio, p - 0.02) << "p = " << p;
+    EXPECT_LE(ratio, p + 0.5 * (twice - p)) << "p = " << p;
     previous = change;
   }
   EXPECT_GT(at_full, previous);

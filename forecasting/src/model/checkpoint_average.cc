@@ -3,26 +3,23 @@
 #include <cmath>
 
 #include "motron/error.h"
+#include "motron/model/config_fields.h"
 
 namespace motron {
 namespace {
 
-// Every ModelConfig field: any difference either changes the network's shape or its inference
-// (frame rate, occluded start, calibration), so an average across it would not be one model.
+// Every ModelConfig field (the one field table, config_fields.h, so that a field added later is
+// compared too) and the model arrays: any difference changes the network's shape or its
+// inference (frame rate, occluded start, calibration), so an average across it would not be one
+// model.
 std::string model_difference(const ModelConfig& a, const ModelConfig& b) {
-  if (a.skeleton != b.skeleton) return "model.skeleton";
-  if (a.fps != b.fps) return "model.fps";
-  if (a.history != b.history) return "model.history";
-  if (a.horizon != b.horizon) return "model.horizon";
-  if (a.latent != b.latent) return "model.latent";
-  if (a.encoder_hidden != b.encoder_hidden) return "model.encoder_hidden";
-  if (a.bottleneck != b.bottleneck) return "model.bottleneck";
-  if (a.decoder_hidden != b.decoder_hidden) return "model.decoder_hidden";
-  if (a.output_size != b.output_size) return "model.output_size";
-  if (a.position != b.position) return "model.position";
-  if (a.effective_velocity_factor() != b.effective_velocity_factor())
-    return "model.velocity_factor";
-  if (a.occluded_start != b.occluded_start) return "model.occluded_start";
+  ModelConfig ca = a, cb = b;  // the table takes mutable configs
+  const std::vector<ConfigField> fa = model_config_fields(ca), fb = model_config_fields(cb);
+  for (size_t i = 0; i < fa.size(); ++i)
+    if (fa[i].kind == ConfigField::kDouble
+            ? *static_cast<const double*>(fa[i].ptr) != *static_cast<const double*>(fb[i].ptr)
+            : config_field_text(fa[i]) != config_field_text(fb[i]))  // text: exact but for doubles
+      return std::string("model.") + fa[i].name;
   if (a.occluded_start_mean != b.occluded_start_mean) return "the occluded-start mean rotations";
   if (a.rotation_noise_scale != b.rotation_noise_scale ||
       a.position_noise_scale != b.position_noise_scale)

@@ -70,6 +70,12 @@ TEST(CheckpointAverage, RefusesMismatchesAndBadWeights) {
   Checkpoint other_horizon = part(1.0f, 1);
   other_horizon.model.horizon = 4;
   expect_refused({a, other_horizon}, {0.5, 0.5}, "part1.bin: model.horizon differs");
+  Checkpoint other_fps = part(1.0f, 1);
+  other_fps.model.fps += 1e-9;  // compared as a value, not as its 6-digit text
+  expect_refused({a, other_fps}, {0.5, 0.5}, "part1.bin: model.fps differs");
+  Checkpoint other_start = part(1.0f, 1);
+  other_start.model.occluded_start = "last-visible";
+  expect_refused({a, other_start}, {0.5, 0.5}, "part1.bin: model.occluded_start differs");
   Checkpoint calibrated = part(1.0f, 1);
   calibrated.model.rotation_noise_scale = {1.1, 1.2, 1.3};
   expect_refused({a, calibrated}, {0.5, 0.5}, "calibration");

@@ -227,10 +227,11 @@ std::string bar_script(const PlotSpec& p) {
 
 void gnuplot_svg(const PlotSpec& p, const std::string& svg_path) {
   std::ostringstream gp;
-  // Bar charts get about 120 px per category beyond six, so that the wrapped labels of eight
-  // forecasters and rules do not run into each other.
+  // Bar charts get 130 px per category beside the 400 px of the outside key and the margins, so
+  // that labels wrapped at 14 characters (about 100 px at 12 pt) never run into each other
+  // (960 + 120 px per category beyond six let eight categories' labels overlap).
   const size_t n_cats = p.bars ? categories(p).size() : 0;
-  const int width = n_cats > 6 ? 960 + 120 * int(n_cats - 6) : 960;
+  const int width = std::max(960, 400 + 130 * int(n_cats));
   gp << "set terminal svg size " << width
      << ",500 noenhanced font 'sans,12' background rgb 'white'\n"
      << "set output " << gp_quote(svg_path) << "\n"

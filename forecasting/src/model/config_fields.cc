@@ -52,6 +52,10 @@ std::vector<ConfigField> train_config_fields(TrainConfig& c) {
       {"clip_norm", F::kDouble, &c.clip_norm, false, "global gradient-norm limit"},
       {"curriculum_iterations", F::kLong, &c.curriculum_iterations, false,
        "cosine horizon curriculum length (spec 6.2); 0 = off"},
+      {"short_horizon_share", F::kDouble, &c.short_horizon_share, false,
+       "share of batches with T' <= short_horizon_max (0 = off, the reference)"},
+      {"short_horizon_max", F::kInt, &c.short_horizon_max, false,
+       "largest T' of a short-horizon batch"},
       {"mirror", F::kBool, &c.mirror, false, "mirrored copies as extra data (spec 6.5)"},
       {"yaw_augment", F::kBool, &c.yaw_augment, false,
        "random rotation about the vertical per window (spec 13.9.4)"},
@@ -145,6 +149,9 @@ std::vector<ConfigProblem> check_config(const ModelConfig& m, const TrainConfig&
   if (!(t.loss_scale > 0)) train("loss_scale", "must be > 0");
   if (!(t.clip_norm > 0)) train("clip_norm", "must be > 0");
   if (t.curriculum_iterations < 0) train("curriculum_iterations", "must be >= 0");
+  if (!(t.short_horizon_share >= 0 && t.short_horizon_share <= 1))
+    train("short_horizon_share", "must be in [0, 1]");
+  if (t.short_horizon_max < 1) train("short_horizon_max", "must be >= 1");
   if (!(t.node_dropout >= 0 && t.node_dropout <= 1)) train("node_dropout", "must be in [0, 1]");
   if (t.stored_masks != "replace" && t.stored_masks != "add" && t.stored_masks != "ignore")
     train("stored_masks", "must be replace, add or ignore, not '" + t.stored_masks + "'");

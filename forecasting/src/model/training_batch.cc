@@ -193,7 +193,9 @@ void BatchSampler::fill(const WindowRef& w, int b, TrainingBatch* out, bool augm
 
 void BatchSampler::next_batch(int64_t iteration, TrainingBatch* out) {
   // Spec 12.3: T' ~ U{1..p}, inclusive.
-  const int p = horizon_bound(iteration, cfg_.curriculum_iterations, model_.horizon);
+  int p = horizon_bound(iteration, cfg_.curriculum_iterations, model_.horizon);
+  if (cfg_.short_horizon_share > 0 && rng_.uniform01() < cfg_.short_horizon_share)
+    p = std::min(p, cfg_.short_horizon_max);
   next_batch_with_horizon(1 + static_cast<int>(rng_.uniform_int(static_cast<uint64_t>(p))), out);
 }
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "motron/error.h"
 #include "motron/model/train_rng.h"
@@ -98,6 +99,67 @@ TEST(TrainingBatch, RandomHorizonCoversOneToTmaxInclusive) {
     ASSERT_EQ(b.q_target.size(), size_t(2) * b.T * 2 * 4);
   }
   EXPECT_EQ(seen, (std::set<int>{1, 2, 3}));  // T_max = 3 is trained (spec 12.3)
+}
+
+TEST(TrainingBatch, ShortHorizonShareCapsThatShareOfBatches) {
+  const SequenceSet set = synthetic(60, 50);
+  ModelConfig m = small_model();
+  m.horizon = 10;
+  TrainConfig cfg;
+  cfg.batch_size = 1;
+  cfg.yaw_augment = false;
+  cfg.short_horizon_share = 0.5;
+  cfg.short_horizon_max = 2;
+  BatchSampler s(&set, m, cfg);
+  TrainingBatch b;
+  int counts[11] = {0};
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    s.next_batch(i, &b);
+    ASSERT_GE(b.T, 1);
+    ASSERT_LE(b.T, 10);
+    ++counts[b.T];
+  }
+  // Half the batches draw from U{1..2}, half from U{1..10}: P(T' = 1) = 0.5/2 + 0.5/10 = 0.3,
+  // P(T' = 5) = 0.05 (binomial std about 0.007 and 0.003 at n = 4000).
+  EXPECT_NEAR(counts[1] / double(n), 0.30, 0.03);
+  EXPECT_NEAR(counts[2] / double(n), 0.30, 0.03);
+  EXPECT_NEAR(counts[5] / double(n), 0.05, 0.015);
+  EXPECT_GT(counts[10], 0);  // the full horizon is still trained
+
+  cfg.short_horizon_share = 1.0;  // every batch capped
+  BatchSampler all(&set, m, cfg);
+  for (int i = 0; i < 200; ++i) {
+    all.next_batch(i, &b);
+    ASSERT_LE(b.T, 2);
+  }
+}
+
+TEST(TrainingBatch, ShortHorizonShareOffKeepsTheReferenceSchedule) {
+  // Share 0 must leave the RNG stream as it was before the option existed, so that runs resumed
+  // from older checkpoints go on bit-identically. The horizons below were printed by the sampler
+  // of commit 558ee51 (before the option) for this set, model and seed.
+  const SequenceSet set = synthetic(60, 50);
+  ModelConfig m = small_model();
+  m.horizon = 10;
+  TrainConfig cfg;
+  cfg.batch_size = 1;
+  cfg.yaw_augment = false;
+  const std::vector<int> before = {5, 5, 4, 4, 9, 5, 10, 8, 1, 6, 3, 9,
+                                   1, 2, 3, 9, 3, 10, 10, 4, 3, 4, 10, 1};
+  BatchSampler off(&set, m, cfg);
+  cfg.short_horizon_share = 1e-300;  // never caps, but spends a draw per batch
+  BatchSampler drawing(&set, m, cfg);
+  TrainingBatch a, c;
+  std::vector<int> got, drawn;
+  for (int i = 0; i < int(before.size()); ++i) {
+    off.next_batch(i, &a);
+    drawing.next_batch(i, &c);
+    got.push_back(a.T);
+    drawn.push_back(c.T);
+  }
+  EXPECT_EQ(got, before);
+  EXPECT_NE(drawn, before);
 }
 
 TEST(TrainingBatch, CopiesWindowFramesWithoutAugmentation) {

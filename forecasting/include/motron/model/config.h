@@ -69,6 +69,12 @@ struct TrainConfig {
   double loss_scale = 1e-3;  // applied before clipping (spec 4.4)
   double clip_norm = 1.0;
   long curriculum_iterations = 0;
+  // A share of batches trained at a short horizon T' ~ U{1..min(short_horizon_max, p)} instead of
+  // U{1..p}: under the sum over time (spec 4.4) a batch's gradient grows with T', so the first
+  // steps get about 1/200 of the long ones' and converge last (docs/h36m_short_horizons.md).
+  // 0 = off (the reference), and then no random draw is spent, so older runs resume unchanged.
+  double short_horizon_share = 0.0;
+  int short_horizon_max = 4;
   bool mirror = true;         // mirrored copies as extra data (spec 6.5)
   bool yaw_augment = false;   // random rotation about the vertical (spec 13.9.4)
   double node_dropout = 0.0;  // probability per (batch element, node) (spec 12.4)

@@ -58,7 +58,7 @@ mkdir -p "$B/seeds/config_yaml" "$B/seeds/scenario_yaml" "$B/seeds/study_yaml" "
 cp configs/*.yaml "$B/seeds/config_yaml/"
 cp scenarios/examples/crossing_walk.yaml scenarios/examples/handover_walk.yaml scenarios/examples/*_family.yaml \
   "$B/seeds/scenario_yaml/"
-# Every committed study but the full benchmark (4,960 runs: seconds per input under the
+# Every committed study but the full benchmark (4,480 runs: seconds per input under the
 # sanitizers, near the per-input timeout; study_demo.yaml has the same shape in 192 runs).
 for f in scenarios/examples/study_*.yaml; do
   [ "$(basename "$f")" = study_benchmark_full.yaml ] || cp "$f" "$B/seeds/study_yaml/"

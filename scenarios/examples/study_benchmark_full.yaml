@@ -1,9 +1,9 @@
 # The full closed-loop benchmark as one study, sized for a cluster (docs/benchmark.md): the three
 # families' placements of study_crossing.yaml (32), study_handover.yaml (18) and
-# study_workcell.yaml (12) as one zip group that sets each run's `name` (the family, which the
+# study_workcell.yaml (6) as one zip group that sets each run's `name` (the family, which the
 # report facets by), `human`, `robot`, `obstacles` and the family's settings, as the demo study
 # does; both occlusion levels, the eight cells, and five seeds (the seed draws the occlusion and
-# Motron's samples): 62 x 2 x 8 x 5 = 4960 runs, about 2.2 core-hours. On a Slurm
+# Motron's samples): 56 x 2 x 8 x 5 = 4480 runs, about 2 core-hours. On a Slurm
 # cluster (docs/studies.md):
 #   scripts/slurm_study.sh scenarios/examples/study_benchmark_full.yaml /scratch/$USER/bench 16 4
 # On one machine: ./build/motron-sim study scenarios/examples/study_benchmark_full.yaml --out out/bench --jobs N
@@ -12,10 +12,10 @@ base: crossing_family.yaml
 grid:
   occlusion.0.rate: [0.0, 0.3]
 zip:
-  - name: [crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, workcell, workcell, workcell, workcell, workcell, workcell, workcell, workcell, workcell, workcell, workcell, workcell]
-    duration_ms: [14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000]
-    safety.zone: [hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, none, none, none, none, none, none, none, none, none, none, none, none]
-    safety.separation_m: [0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25]
+  - name: [crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, crossing, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, handover, workcell, workcell, workcell, workcell, workcell, workcell]
+    duration_ms: [14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 14000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 12000, 20000, 20000, 20000, 20000, 20000, 20000]
+    safety.zone: [hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, hand, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, forearm, none, none, none, none, none, none]
+    safety.separation_m: [0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25]
     robot:
       - {task: crossing, start: [1.5, -4.0], goal: [1.5, 3.0], cruise_speed: 1.0}
       - {task: crossing, start: [1.5, -4.0], goal: [1.5, 3.0], cruise_speed: 1.0}
@@ -67,18 +67,12 @@ zip:
       - {task: handover, base_position: [0.0, 0.0, 0.8], base_yaw_deg: 0, hand: right_hand, lead_ms: 400, tolerance_m: 0.12, hold_ms: 200}
       - {task: handover, base_position: [0.0, 0.0, 0.8], base_yaw_deg: 0, hand: right_hand, lead_ms: 400, tolerance_m: 0.12, hold_ms: 200}
       - {task: handover, base_position: [0.0, 0.0, 0.8], base_yaw_deg: 0, hand: right_hand, lead_ms: 400, tolerance_m: 0.12, hold_ms: 200}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
     obstacles:
       - []
       - []
@@ -136,12 +130,6 @@ zip:
       - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
       - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
       - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
-      - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
-      - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
-      - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
-      - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
-      - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
-      - [{name: table, shape: box, position: [0.35, 0.0, 0.36], size: [0.55, 0.6, 0.36]}]
     human:
       - {clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, yaw_deg: 90, time_offset_ms: 0, cross_point: [1.5, 0.0], cross_time_ms: 3600}
       - {clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, yaw_deg: 90, time_offset_ms: 0, cross_point: [1.5, 0.0], cross_time_ms: 4000}
@@ -193,18 +181,12 @@ zip:
       - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.100, 0.000], cross_time_ms: 6000}
       - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -120, cross_point: [1.083, -0.625], cross_time_ms: 6000}
       - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.250, 0.000], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, 0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, 0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, 0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, 0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, 0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, 0.25], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.8, -0.25], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.9, -0.25], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.8, -0.1], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.9, 0.1], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.8, -0.1], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.9, -0.1], cross_time_ms: 6000}
   - safety.rule: [forecast, forecast, forecast, forecast, forecast, forecast, iso, none]
     forecaster.type: [motron, motron, zero-velocity, constant-velocity, none, oracle, zero-velocity, zero-velocity]
     forecaster.occluded_input: [identity, last-seen, last-seen, last-seen, last-seen, last-seen, last-seen, last-seen]

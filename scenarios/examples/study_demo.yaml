@@ -20,7 +20,7 @@ grid:
   occlusion.0.rate: [0.0, 0.3]
 zip:
   - name: [crossing, crossing, crossing, crossing, handover, handover, handover, handover, workcell, workcell, workcell, workcell]
-    duration_ms: [14000, 14000, 14000, 14000, 12000, 12000, 12000, 12000, 14000, 14000, 14000, 14000]
+    duration_ms: [14000, 14000, 14000, 14000, 12000, 12000, 12000, 12000, 20000, 20000, 20000, 20000]
     safety.zone: [hand, hand, hand, hand, forearm, forearm, forearm, forearm, none, none, none, none]
     safety.separation_m: [0.3, 0.3, 0.3, 0.3, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25]
     robot:
@@ -32,10 +32,10 @@ zip:
       - {task: handover, base_position: [0.0, 0.0, 0.8], base_yaw_deg: 0, hand: right_hand, lead_ms: 400, tolerance_m: 0.12, hold_ms: 200}
       - {task: handover, base_position: [0.0, 0.0, 0.8], base_yaw_deg: 0, hand: right_hand, lead_ms: 400, tolerance_m: 0.12, hold_ms: 200}
       - {task: handover, base_position: [0.0, 0.0, 0.8], base_yaw_deg: 0, hand: right_hand, lead_ms: 400, tolerance_m: 0.12, hold_ms: 200}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
-      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.5, -0.35, 0.95], [0.5, 0.35, 0.95]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
+      - {task: workcell, base_position: [0.0, 0.0, 0.72], base_yaw_deg: 0, stations: [[0.6, -0.35, 1.25], [0.6, 0.35, 1.25]], cycles: 4, tolerance_m: 0.05, hold_ms: 300}
     obstacles:
       - []
       - []
@@ -58,10 +58,10 @@ zip:
       - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -120, cross_point: [0.953, -0.55], cross_time_ms: 6000}
       - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, 0.0], cross_time_ms: 6000}
       - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -120, cross_point: [0.953, -0.55], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, 0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.95, -0.25], cross_time_ms: 6000}
-      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [1.1, 0.25], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.8, -0.25], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_masculinity_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.9, -0.25], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.9, 0.1], cross_time_ms: 6000}
+      - {sequence: [{clip: ../../assets/mocap/dataset-2_walk_normal_001.bvh.gz, from_ms: 5000}, {clip: ../../assets/mocap/benchmark/dataset-1_guide_musical_001.bvh.gz}, {clip: ../../assets/mocap/benchmark/dataset-1_walk-back_active_001.bvh.gz, to_ms: 3000}], blend_ms: 600, yaw_deg: -90, cross_point: [0.8, -0.1], cross_time_ms: 6000}
   - safety.rule: [forecast, forecast, forecast, forecast, forecast, forecast, iso, none]
     forecaster.type: [motron, motron, zero-velocity, constant-velocity, none, oracle, zero-velocity, zero-velocity]
     forecaster.occluded_input: [identity, last-seen, last-seen, last-seen, last-seen, last-seen, last-seen, last-seen]

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <set>
+#include <sstream>
 
 #include "motron/error.h"
 #include "motron/scenarios/runner/held_out.h"
@@ -195,12 +196,43 @@ TEST(Headline, SummarisesSuccessTimeAndContactsPerCell) {
   ASSERT_EQ(st.runs[2].values[0], "none");
   test::write_text(dir + "/out/results.csv", csv);
   const std::string t = headline_table_text(dir + "/out");
-  // forecast: success 1.00, time 9.00 [-3.71, 21.71] (t = 12.706, s = 1.414), no contacts.
-  EXPECT_NE(t.find("1.00 9.00 [-3.71, 21.71]"), std::string::npos) << t;
-  EXPECT_NE(t.find("0.00    0.00 0.20 [0.20, 0.20]"), std::string::npos) << t;
-  // none: success 0.50, time 6.00 (one run), robot-caused 1.00, human-caused 0.50.
-  EXPECT_NE(t.find("0.50 6.00 [6.00, 6.00]"), std::string::npos) << t;
-  EXPECT_NE(t.find("1.00    0.50 1.50 [-4.85, 7.85]"), std::string::npos) << t;
+  // The cells of a row in order, split where two or more spaces separate them.
+  auto cells_of = [&](const std::string& cell) {
+    std::istringstream in(t);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.find(cell) == std::string::npos) continue;
+      std::vector<std::string> out;
+      size_t i = 0;
+      while (i < line.size()) {
+        while (i < line.size() && line[i] == ' ') ++i;
+        size_t j = line.find("  ", i);
+        if (j == std::string::npos) j = line.size();
+        if (j > i) out.push_back(line.substr(i, j - i));
+        i = j;
+      }
+      return out;
+    }
+    return std::vector<std::string>{};
+  };
+  // Columns: level, cell, runs, success, task time, robot-caused, human-caused, below separation,
+  // false stops, missed stops. Shares of 2 runs with 95 % Wilson intervals (z = 1.96): 2 of 2 is
+  // [0.34, 1], 1 of 2 [0.09, 0.91], 0 of 2 [0, 0.66]; means with t-intervals (t = 12.706).
+  const std::vector<std::string> fc = cells_of("Motron");
+  ASSERT_GE(fc.size(), 8u) << t;
+  EXPECT_EQ(fc[2], "2");
+  EXPECT_EQ(fc[3], "1.00 [0.34, 1.00]");
+  EXPECT_EQ(fc[4], "9.00 [-3.71, 21.71]");  // s = 1.414
+  EXPECT_EQ(fc[5], "0.00 [0.00, 0.66]");
+  EXPECT_EQ(fc[6], "0.00 [0.00, 0.66]");
+  EXPECT_EQ(fc[7], "0.20 [0.20, 0.20]");
+  const std::vector<std::string> none = cells_of("no safety layer");
+  ASSERT_GE(none.size(), 8u) << t;
+  EXPECT_EQ(none[3], "0.50 [0.09, 0.91]");
+  EXPECT_EQ(none[4], "6.00 [6.00, 6.00]");  // the one successful run
+  EXPECT_EQ(none[5], "1.00 [0.34, 1.00]");
+  EXPECT_EQ(none[6], "0.50 [0.09, 0.91]");
+  EXPECT_EQ(none[7], "1.50 [-4.85, 7.85]");
 }
 
 // The Pareto figure and table on hand-made results: separation 0.1 m is fast but has a

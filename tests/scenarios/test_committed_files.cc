@@ -113,7 +113,7 @@ TEST(CommittedFiles, EveryScenarioFilePassesTheScenarioCheck) {
   EXPECT_GE(scenarios, 5);
 }
 
-// A study's runs are thousands (study_benchmark_full: 4,960) and load_study already applies the
+// A study's runs are thousands (study_benchmark_full: 4,480) and load_study already applies the
 // loader's rules to each; the check (files, checkpoint, scene, sensors) runs on the first run
 // that has each value of each swept field, so every value is set up at least once.
 TEST(CommittedFiles, EveryStudyFileExpandsAndItsSweptValuesPassTheScenarioCheck) {

@@ -367,9 +367,12 @@ TEST(Workcell, APersonReachingOverTheStationsCostsCyclesNotContacts) {
   const WorkcellRun none =
       run_workcell("near_none", {"forecaster.type=oracle", "safety.rule=none"});
   ASSERT_EQ(near.s.safety.rule, SafetyRule::kForecast);
-  // The conflict is real: without a safety layer the arm comes within the separation.
+  // The conflict is real: without a safety layer the arm comes within the separation and
+  // strikes the held-out hand (the stations are raised to the hand's height for this).
   EXPECT_GT(metric(none.r, "time_below_separation_s", "body"), 0);
   EXPECT_LT(metric(none.r, "min_distance_m", "body"), near.s.safety.separation_m);
+  EXPECT_GT(metric(none.r, "robot_caused_contacts", "body"), 0);
+  EXPECT_TRUE(none.r.success);  // it finishes regardless: the task alone does not stop it
   // The oracle keeps it, at the price of productivity.
   ASSERT_TRUE(near.r.success);
   EXPECT_EQ(metric(near.r, "cycles_done", "task"), 4.0);
@@ -381,10 +384,12 @@ TEST(Workcell, APersonReachingOverTheStationsCostsCyclesNotContacts) {
   EXPECT_LT(cpm_near, cpm_far - 1.0) << cpm_near << " vs " << cpm_far;
   EXPECT_NEAR(cpm_near, 60.0 * 4 / near.r.task_time_s, 1e-9);
 
-  // Standing closer (0.95 m from the base), the person keeps the arm from finishing within the
-  // run: cycles per minute count the cycles done over the whole run.
-  const WorkcellRun closer =
-      run_workcell("closer", {"forecaster.type=oracle", "human.cross_point=[0.95, 0.0]"});
+  // With the "angry" guide, whose hand stays over the stations, 0.8 m from the base, the person
+  // keeps the arm from finishing within the run: cycles per minute count the cycles done over
+  // the whole run.
+  const WorkcellRun closer = run_workcell(
+      "closer", {"forecaster.type=oracle", "human.cross_point=[0.8, -0.25]",
+                 "human.sequence.1.clip=../../assets/mocap/benchmark/dataset-1_guide_angry_001.bvh.gz"});
   EXPECT_FALSE(closer.r.success);
   const double done = metric(closer.r, "cycles_done", "task");
   EXPECT_LT(done, 4.0);

@@ -568,11 +568,15 @@ const char* kStyle =
 // The headline table: per occlusion level, forecaster and safety rule, what the robot achieved
 // (success, task time over the successful runs) and at what risk (runs with a robot-caused or a
 // human-caused contact, time below the separation distance). The first thing a reader needs.
+// Success and the two contact columns are shares of runs with 95 % Wilson score intervals (the
+// t-interval of 0/1 values leaves [0, 1] and is empty at 0 of n); the other columns are means
+// with 95 % Student-t intervals.
 struct Headline {
   std::string family, occlusion, forecaster, safety;
   std::string level, cell;  // in words (RunInfo)
   int n = 0;
-  double success = 0, robot_caused = 0, human_caused = 0;
+  double success = 0, robot_caused = 0, human_caused = 0;  // shares of the n runs
+  Cell success_ci, robot_caused_ci, human_caused_ci;       // the same with Wilson intervals
   Cell time, below, false_stop, missed_stop, brier;
   Cell cycles_per_min;  // tasks with cycles (workcell) only: n = 0 otherwise
   Cell corridor;        // seconds the robot stood in the walker's corridor
@@ -644,6 +648,9 @@ void add_headline_run(const std::map<std::string, double>& m, const RiskBins* bi
 
 // The cell's counts as shares of its runs, its values as means with intervals.
 void finish_headline(const HeadlineValues& v, Headline* h) {
+  h->success_ci = wilson_interval(h->success, h->n);
+  h->robot_caused_ci = wilson_interval(h->robot_caused, h->n);
+  h->human_caused_ci = wilson_interval(h->human_caused, h->n);
   h->success /= h->n;
   h->robot_caused /= h->n;
   h->human_caused /= h->n;
@@ -709,7 +716,8 @@ std::string headline_html(const std::vector<Headline>& hs) {
        "stops), the Brier score of the forecast rule's predicted risk against the violation "
        "the true future produces for the trajectory taken, and the time the robot stood in the "
        "walker's corridor (the band 0.3 m either side of where the person's root goes in the "
-       "next second, while they walk); 95% Student-t intervals.</p>\n"
+       "next second, while they walk). Shares of runs with 95 % Wilson score intervals, means "
+       "with 95 % Student-t intervals.</p>\n"
        "<table><tr><th>occlusion</th><th>forecaster or safety rule</th><th>runs</th>"
        "<th>success</th><th>task time (s)</th><th>robot-caused contact</th><th>human-caused "
        "contact</th><th>below separation (s)</th><th>false stops (s)</th><th>missed stops (s)"
@@ -717,8 +725,9 @@ std::string headline_html(const std::vector<Headline>& hs) {
     << (cycles ? "<th>cycles per minute</th>" : "") << "</tr>\n";
   for (const Headline& h : hs)
     t << "<tr><td>" << html_escape(h.level) << "</td><td>" << html_escape(h.cell) << "</td><td>"
-      << h.n << "</td><td>" << number_text(h.success) << "</td><td>" << interval_text(h.time)
-      << "</td><td>" << number_text(h.robot_caused) << "</td><td>" << number_text(h.human_caused)
+      << h.n << "</td><td>" << interval_text(h.success_ci) << "</td><td>" << interval_text(h.time)
+      << "</td><td>" << interval_text(h.robot_caused_ci) << "</td><td>"
+      << interval_text(h.human_caused_ci)
       << "</td><td>" << interval_text(h.below) << "</td><td>" << interval_text(h.false_stop)
       << "</td><td>" << interval_text(h.missed_stop) << "</td><td>" << interval_text(h.brier)
       << "</td><td>" << interval_text(h.corridor)
@@ -776,22 +785,26 @@ std::string headline_table_text(const std::string& dir) {
   const std::vector<Headline> hs = headline(st, read_results(st, dir));
   std::ostringstream t;
   const bool cycles = any_cycles(hs);
-  char line[320];
-  std::snprintf(line, sizeof line, "%-30s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s %s\n",
+  char line[400];
+  // Shares of runs with Wilson intervals, means with t-intervals, as on the page; columns are
+  // separated by at least two spaces (a cell has single spaces only).
+  std::snprintf(line, sizeof line, "%-30s  %-35s  %5s  %-18s  %-22s  %-18s  %-18s  %-22s  %7s  %7s  %s\n",
                 "family, occlusion", "forecaster or safety rule", "runs", "success",
-                "task time (s)", "robot-", "human-", "below separation (s)", "false", "missed",
-                cycles ? "cycles" : "");
+                "task time (s)", "robot-caused", "human-caused", "below separation (s)", "false",
+                "missed", cycles ? "cycles" : "");
   t << line;
-  std::snprintf(line, sizeof line, "%-30s %-35s %5s %8s %-22s %7s %7s %-22s %7s %7s %s\n", "", "",
-                "", "", "", "caused", "caused", "", "stops", "stops", cycles ? "per min" : "");
+  std::snprintf(line, sizeof line, "%-30s  %-35s  %5s  %-18s  %-22s  %-18s  %-18s  %-22s  %7s  %7s  %s\n",
+                "", "", "", "", "", "contact", "contact", "", "stops", "stops",
+                cycles ? "per min" : "");
   t << line;
   for (const Headline& h : hs) {
     const std::string cpm =
         cycles && h.cycles_per_min.n ? interval_text(h.cycles_per_min) : std::string();
     std::snprintf(line, sizeof line,
-                  "%-30s %-35s %5d %8.2f %-22s %7.2f %7.2f %-22s %7.2f %7.2f %s\n", h.level.c_str(),
-                  h.cell.c_str(), h.n, h.success, interval_text(h.time).c_str(), h.robot_caused,
-                  h.human_caused, interval_text(h.below).c_str(),
+                  "%-30s  %-35s  %5d  %-18s  %-22s  %-18s  %-18s  %-22s  %7.2f  %7.2f  %s\n",
+                  h.level.c_str(), h.cell.c_str(), h.n, interval_text(h.success_ci).c_str(),
+                  interval_text(h.time).c_str(), interval_text(h.robot_caused_ci).c_str(),
+                  interval_text(h.human_caused_ci).c_str(), interval_text(h.below).c_str(),
                   h.false_stop.n ? h.false_stop.mean : 0.0,
                   h.missed_stop.n ? h.missed_stop.mean : 0.0, cpm.c_str());
     t << line;

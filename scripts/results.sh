@@ -152,6 +152,13 @@ occluded_start=$(awk '$1 == "occluded_start:" {print $2}' "$OUT/sim_model_info.t
     echo
     CONFIG="$BCFG" bash scripts/occlusion_validation.sh "$OUT/occlusion_validation" "motron_sim_bandai=$SIM_CKPT"
     echo
+    echo "Per horizon, with the identity input (\`python3 scripts/occlusion_horizons.py DIR motron_sim_bandai\`):"
+    echo "the occluded joints' W-Mean error against zero velocity's, and the ratios of occluded to visible"
+    echo "joints of the W-Mean error and of the predicted rotation std. A spread calibrated for both groups"
+    echo "has a std ratio close to the error ratio."
+    echo
+    python3 scripts/occlusion_horizons.py "$OUT/occlusion_validation" motron_sim_bandai
+    echo
     echo "## The paper's occlusion figure: the left leg occluded"
     echo
     echo "The left hip and knee (\`UpperLeg_L\`, \`LowerLeg_L\`) occluded over the whole 2 s history of every"

@@ -18,6 +18,20 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(MOTRON_NATIVE)
   add_compile_options(-march=native)
 endif()
+# Instrumented trees keep line tables only (comes after the build type's -g, and the last -g
+# wins): with full -g, GCC takes 442 s of CPU for network.cc under ASan and UBSan, against 108 s
+# with -g1 (20 s uninstrumented), and the sanitizer tree's build dominated CI. Stack traces still
+# name files and lines. Set MOTRON_SANITIZER_DEBUG_FLAG=-g for a debugger session.
+if(MOTRON_SANITIZE OR MOTRON_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(_motron_gflag "-gline-tables-only")
+  else()
+    set(_motron_gflag "-g1")
+  endif()
+  set(MOTRON_SANITIZER_DEBUG_FLAG "${_motron_gflag}" CACHE STRING
+      "debug-information flag of sanitizer and fuzzing trees (line tables only by default)")
+  add_compile_options(${MOTRON_SANITIZER_DEBUG_FLAG})
+endif()
 if(MOTRON_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -101,13 +101,23 @@ TEST(TrainingBatch, RandomHorizonCoversOneToTmaxInclusive) {
   EXPECT_EQ(seen, (std::set<int>{1, 2, 3}));  // T_max = 3 is trained (spec 12.3)
 }
 
-TEST(TrainingBatch, ShortHorizonShareCapsThatShareOfBatches) {
-  const SequenceSet set = synthetic(60, 50);
+// The horizon tests' data and model: T_max = 10, one window per batch, no rotation.
+struct HorizonCase {
+  SequenceSet set = synthetic(60, 50);
   ModelConfig m = small_model();
-  m.horizon = 10;
   TrainConfig cfg;
-  cfg.batch_size = 1;
-  cfg.yaw_augment = false;
+  HorizonCase() {
+    m.horizon = 10;
+    cfg.batch_size = 1;
+    cfg.yaw_augment = false;
+  }
+};
+
+TEST(TrainingBatch, ShortHorizonShareCapsThatShareOfBatches) {
+  HorizonCase c;
+  const SequenceSet& set = c.set;
+  const ModelConfig& m = c.m;
+  TrainConfig& cfg = c.cfg;
   cfg.short_horizon_share = 0.5;
   cfg.short_horizon_max = 2;
   BatchSampler s(&set, m, cfg);
@@ -139,12 +149,10 @@ TEST(TrainingBatch, ShortHorizonShareOffKeepsTheReferenceSchedule) {
   // Share 0 must leave the RNG stream as it was before the option existed, so that runs resumed
   // from older checkpoints go on bit-identically. The horizons below were printed by the sampler
   // of commit 558ee51 (before the option) for this set, model and seed.
-  const SequenceSet set = synthetic(60, 50);
-  ModelConfig m = small_model();
-  m.horizon = 10;
-  TrainConfig cfg;
-  cfg.batch_size = 1;
-  cfg.yaw_augment = false;
+  HorizonCase hc;
+  const SequenceSet& set = hc.set;
+  const ModelConfig& m = hc.m;
+  TrainConfig& cfg = hc.cfg;
   const std::vector<int> before = {5, 5, 4, 4, 9, 5, 10, 8, 1, 6, 3, 9,
                                    1, 2, 3, 9, 3, 10, 10, 4, 3, 4, 10, 1};
   BatchSampler off(&set, m, cfg);

@@ -8,9 +8,7 @@
 # (`--occluded-input last-seen`). With the leg seen the input convention does not apply (no
 # joint is occluded), so the seen panel stands for both inputs; the script checks that the two
 # renders are the same picture. The fast preset at twice the size, shrunk by 2 here, stands in
-# for the quality preset's multisampling: the quality preset's draw order of a ghost that
-# coincides with the human changes from run to run (two renders may differ there), the fast
-# preset's does not. Writes one composed PNG per horizon,
+# for the quality preset's multisampling. Writes one composed PNG per horizon,
 # docs/figures/occluded_leg_samples_{40,400}ms.png (panels: seen | occluded, identity input |
 # occluded, last value seen; each a crop around the human of a 1920x1440 frame, shrunk to 340x420), and the
 # full frames into OUT_DIR. The reading is docs/results_parts/occlusion_pictures.md.

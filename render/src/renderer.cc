@@ -42,7 +42,15 @@ CameraSpec parse_camera(const std::string& text) {
 
 namespace {
 constexpr int kBaseGeoms = 1000;
+
+void make_scene(const mjModel* model, mjvScene* scn, int maxgeom) {
+  mjv_makeScene(model, scn, maxgeom);
+  // mjv_makeScene mallocs the geoms without clearing them, and neither mjv_updateScene nor
+  // mjv_initGeom writes every field (transparent, camdist; objtype, objid and segid of the geoms
+  // added here): zeroed, nothing drawn can depend on what the heap held before.
+  std::memset(scn->geoms, 0, sizeof(mjvGeom) * size_t(scn->maxgeom));
 }
+}  // namespace
 
 ForecastRenderer::ForecastRenderer(const mjModel* model, const HumanoidBinding& binding,
                                    const RenderOptions& options)
@@ -93,7 +101,7 @@ ForecastRenderer::ForecastRenderer(const mjModel* model, const HumanoidBinding& 
   mjv_defaultPerturb(&pert_);
   mjv_defaultCamera(&cam_);
   mjv_defaultScene(&scn_);
-  mjv_makeScene(model_, &scn_, kBaseGeoms);
+  make_scene(model_, &scn_, kBaseGeoms);
   mjr_defaultContext(&con_);
   mjr_makeContext(model_, &con_, mjFONTSCALE_150);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
@@ -214,7 +222,7 @@ void ForecastRenderer::ensure_capacity(int extra_geoms) {
   mjtByte flags[mjNRNDFLAG];
   std::memcpy(flags, scn_.flags, sizeof(flags));
   mjv_freeScene(&scn_);
-  mjv_makeScene(model_, &scn_, std::max(need * 2, kBaseGeoms));
+  make_scene(model_, &scn_, std::max(need * 2, kBaseGeoms));
   std::memcpy(scn_.flags, flags, sizeof(flags));
 }
 
@@ -482,7 +490,12 @@ void ForecastRenderer::render(mjData* state, const ForecastFrame* forecast, Imag
       mjvGeom& g = scn_.geoms[i];
       if (g.objtype != mjOBJ_GEOM || !binding_.is_human_body(model_->geom_bodyid[g.objid]))
         continue;
-      if (g.category != mjCAT_DYNAMIC || g.transparent) continue;
+      // Transparent as mjr_render will judge it (alpha below 0.995), not by g.transparent:
+      // MuJoCo 2.2.2's mjv_updateScene never writes that field, only mjr_render does, so on a
+      // scene's first frame it held whatever the malloc'd geom array held and some human geoms
+      // kept the model's colour, differently from run to run (seen on quality-preset frames,
+      // whose scene got recycled heap; the fast preset's happened to get zeroed memory).
+      if (g.category != mjCAT_DYNAMIC || g.rgba[3] < 0.995f) continue;
       for (int c = 0; c < 4; ++c) g.rgba[c] = opts_.human_rgba[c];
       g.texid = -1;
     }

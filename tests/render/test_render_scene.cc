@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -324,6 +325,48 @@ TEST(RenderScene, GhostsCastNoShadow) {
     }
   }
   EXPECT_LT(outside, 20);
+}
+
+// The quality preset drew the same frame differently from run to run: the human's recolouring
+// read mjvGeom::transparent, which MuJoCo 2.2.2's mjv_updateScene never writes (only mjr_render
+// does), so on a renderer's first frame it was whatever the scene's malloc'd geom array held,
+// and some human geoms kept the model's colour under the ghost. Here a ghost sits on the human
+// itself; the frame is drawn by a renderer built on a heap left full of non-zero garbage (as a
+// motron-sim render process's heap was), again by the same renderer (the field written by its
+// first mjr_render by then) and by a fresh renderer: all three must be the same image. The
+// human's colour is set apart from the stick model's, so that a geom left in the model's colour
+// shows (the model's default is the renderer's default human colour).
+TEST(RenderScene, QualityFrameIsTheSameEveryTime) {
+  Scene s;
+  ForecastFrame f;
+  f.horizons.resize(1);
+  f.horizons[0].modes.push_back({stick_pose(), 0.7});                           // on the human
+  f.horizons[0].modes.push_back({stick_pose(0.5, Vec3d(0.05, 0, 0.95)), 0.3});  // nearly so
+  auto make_renderer = [&](bool dirty_heap) {
+    if (dirty_heap) {
+      // Blocks freed back to malloc with non-zero contents, so that the scene's geom array
+      // (mjv_makeScene mallocs, never clears) is carved out of them. Freeing an mmap-sized
+      // block first raises glibc's mmap threshold, so the following blocks come from the heap.
+      std::free(std::memset(std::malloc(8 << 20), 0x5a, 8 << 20));
+      std::vector<void*> blocks;
+      for (int i = 0; i < 16; ++i)
+        blocks.push_back(std::memset(std::malloc(1 << 20), 0x5a, 1 << 20));
+      for (void* b : blocks) std::free(b);
+    }
+    RenderOptions o = fixed_camera_options(Preset::kQuality);
+    o.human_rgba = {0.45f, 0.55f, 0.45f, 1.0f};
+    return std::make_unique<ForecastRenderer>(s.model.get(), *s.binding, o);
+  };
+  auto dirty = make_renderer(true);
+  const Image first = dirty->render(s.data.get(), &f);
+  const Image again = dirty->render(s.data.get(), &f);
+  dirty.reset();
+  const Image fresh = make_renderer(false)->render(s.data.get(), &f);
+  keep(first, "quality_same_every_time_first");
+  keep(again, "quality_same_every_time_again");
+  EXPECT_EQ(differing_pixels(first, again, 0), 0) << "the first frame differs from the second";
+  EXPECT_EQ(differing_pixels(first, fresh, 0), 0) << "another renderer drew another image";
+  EXPECT_TRUE(first.rgb == again.rgb && first.rgb == fresh.rgb);
 }
 
 TEST(RenderScene, OcclusionMarkerIsRed) {

@@ -461,6 +461,48 @@ void ForecastRenderer::draw_overlay(const ForecastFrame* f, const mjData* state)
   }
 }
 
+void ForecastRenderer::recolour_human() {
+  // One neutral colour for the real human, whatever the model says, so that no ghost colour
+  // can be mistaken for it.
+  for (int i = 0; i < scn_.ngeom; ++i) {
+    mjvGeom& g = scn_.geoms[i];
+    if (g.objtype != mjOBJ_GEOM || !binding_.is_human_body(model_->geom_bodyid[g.objid]))
+      continue;
+    // Transparent as mjr_render will judge it (alpha below 0.995), not by g.transparent:
+    // MuJoCo 2.2.2's mjv_updateScene never writes that field, only mjr_render does, so on a
+    // scene's first frame it held whatever the malloc'd geom array held and some human geoms
+    // kept the model's colour, differently from run to run (seen on quality-preset frames,
+    // whose scene got recycled heap; the fast preset's happened to get zeroed memory).
+    if (g.category != mjCAT_DYNAMIC || g.rgba[3] < 0.995f) continue;
+    for (int c = 0; c < 4; ++c) g.rgba[c] = opts_.human_rgba[c];
+    g.texid = -1;
+  }
+}
+
+// The ghosts of every mode and horizon (opacity from the mode's probability), the sampled
+// poses, the occlusion markers and the decorations.
+void ForecastRenderer::add_forecast(const ForecastFrame* forecast, const mjData* state) {
+  last_ghost_geoms_ = 0;
+  if (!forecast) return;
+  size_t slot = 0;
+  for (const HorizonGhosts& h : forecast->horizons) {
+    double pmin = 1e300, pmax = 0;
+    for (const ModeGhost& g : h.modes) {
+      pmin = std::min(pmin, g.probability);
+      pmax = std::max(pmax, g.probability);
+    }
+    for (size_t k = 0; k < h.modes.size(); ++k) {
+      const double o = visible_opacity(h.modes[k].probability, pmin, pmax, opts_.opacity_mapping,
+                                       opts_.max_opacity);
+      if (o <= 0) continue;  // probability 0: not a single geom
+      add_ghost(h.modes[k].pose, mode_colour(int(k)), o, slot++, state);
+    }
+    add_samples(h, &slot, state);
+  }
+  add_occlusion_markers(*forecast, state);
+  add_decorations(*forecast);
+}
+
 void ForecastRenderer::render(mjData* state, const ForecastFrame* forecast, Image* out) {
   gl_->make_current();
   // mj_kinematics alone leaves cameras and lights unplaced; mj_comPos + mj_camlight place them.
@@ -483,50 +525,14 @@ void ForecastRenderer::render(mjData* state, const ForecastFrame* forecast, Imag
     ensure_capacity(extra);
     mjv_updateScene(model_, state, &opt_, &pert_, &cam_, mjCAT_ALL, &scn_);
   }
-  if (opts_.recolour_human) {
-    // One neutral colour for the real human, whatever the model says, so that no ghost colour
-    // can be mistaken for it.
-    for (int i = 0; i < scn_.ngeom; ++i) {
-      mjvGeom& g = scn_.geoms[i];
-      if (g.objtype != mjOBJ_GEOM || !binding_.is_human_body(model_->geom_bodyid[g.objid]))
-        continue;
-      // Transparent as mjr_render will judge it (alpha below 0.995), not by g.transparent:
-      // MuJoCo 2.2.2's mjv_updateScene never writes that field, only mjr_render does, so on a
-      // scene's first frame it held whatever the malloc'd geom array held and some human geoms
-      // kept the model's colour, differently from run to run (seen on quality-preset frames,
-      // whose scene got recycled heap; the fast preset's happened to get zeroed memory).
-      if (g.category != mjCAT_DYNAMIC || g.rgba[3] < 0.995f) continue;
-      for (int c = 0; c < 4; ++c) g.rgba[c] = opts_.human_rgba[c];
-      g.texid = -1;
-    }
-  }
+  if (opts_.recolour_human) recolour_human();
   const bool quality = opts_.preset == Preset::kQuality;
   scn_.flags[mjRND_SHADOW] = quality;
   scn_.flags[mjRND_REFLECTION] = quality;
   scn_.flags[mjRND_SKYBOX] = quality;
   add_floor_and_light();
 
-  last_ghost_geoms_ = 0;
-  if (forecast) {
-    size_t slot = 0;
-    for (const HorizonGhosts& h : forecast->horizons) {
-      double pmin = 1e300, pmax = 0;
-      for (const ModeGhost& g : h.modes) {
-        pmin = std::min(pmin, g.probability);
-        pmax = std::max(pmax, g.probability);
-      }
-      for (size_t k = 0; k < h.modes.size(); ++k) {
-        const double o = visible_opacity(h.modes[k].probability, pmin, pmax, opts_.opacity_mapping,
-                                         opts_.max_opacity);
-        if (o <= 0) continue;  // probability 0: not a single geom
-        add_ghost(h.modes[k].pose, mode_colour(int(k)), o, slot++, state);
-      }
-      add_samples(h, &slot, state);
-    }
-    add_occlusion_markers(*forecast, state);
-    add_decorations(*forecast);
-  }
-
+  add_forecast(forecast, state);
   const mjrRect viewport = {0, 0, opts_.width, opts_.height};
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
   // Ghosts must not cast shadows, but MuJoCo 2.2.2's shadow pass draws every geom into the

@@ -122,6 +122,8 @@ class ForecastRenderer {
   void add_decorations(const ForecastFrame& f);
   void place_interaction_camera(const mjData* state, const ForecastFrame* forecast);
   void add_floor_and_light();
+  void recolour_human();
+  void add_forecast(const ForecastFrame* forecast, const mjData* state);
   void draw_overlay(const ForecastFrame* f, const mjData* state);
   mjvGeom* new_geom();
 

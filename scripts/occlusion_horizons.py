@@ -6,12 +6,14 @@ the occluded joints' geodesic error of Motron's W-Mean against zero velocity's (
 held), and two ratios of occluded to visible joints: of the W-Mean error and of the predicted
 rotation std. A forecaster whose spread is calibrated for both groups has a std ratio close to
 its error ratio; a std ratio far above the error ratio would be an occluded spread wider than its
-errors call for (or a visible one narrower).
+errors call for (or a visible one narrower). The difference to zero velocity comes with a 95 %
+interval from a bootstrap over the clips (2,000 resamples, seed 1, windows as weights).
 
   python3 scripts/occlusion_horizons.py DIR LABEL [RATE ...]   (rates default: 0.2 0.4)
 """
 import csv
 import os
+import random
 import sys
 
 HORIZONS = [40, 80, 160, 320, 400, 560, 720, 1000]
@@ -24,6 +26,32 @@ def averages(path):
             if r["action"] == "average":
                 out[(r["method"], r["metric"], int(r["horizon_ms"]))] = float(r["value"])
     return out
+
+
+def per_clip(path, method, metric):
+    """(clip, horizon) -> (value, windows) of one method's metric, every clip but the average."""
+    out = {}
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            if r["action"] != "average" and r["method"] == method and r["metric"] == metric:
+                out[(r["action"], int(r["horizon_ms"]))] = (float(r["value"]), int(r["windows"]))
+    return out
+
+
+def difference_interval(path, h, resamples=2000):
+    """95 % bootstrap interval over clips of Motron's minus zero velocity's occluded error."""
+    m = per_clip(path, "wmean", "angle_error_rad_occluded")
+    z = per_clip(path, "zero_velocity", "angle_error_rad_occluded")
+    rows = [(m[k][0] - z[k][0], m[k][1]) for k in sorted(m) if k[1] == h and k in z]
+    if not rows:
+        return None
+    rng = random.Random(1)
+    stats = []
+    for _ in range(resamples):
+        pick = [rows[rng.randrange(len(rows))] for _ in rows]
+        stats.append(sum(d * w for d, w in pick) / sum(w for _, w in pick))
+    stats.sort()
+    return stats[int(0.025 * resamples)], stats[int(0.975 * resamples) - 1]
 
 
 def main():
@@ -62,6 +90,12 @@ def main():
         ]
         for name, f, fmt in rows:
             print(f"| {rate} | {name} | " + " | ".join(fmt % f(h) for h in HORIZONS) + " |")
+            if name.startswith("Motron minus"):
+                cells = []
+                for h in HORIZONS:
+                    ci = difference_interval(path, h)
+                    cells.append("-" if ci is None else "[%+.3f, %+.3f]" % ci)
+                print(f"| {rate} | its 95 % interval over clips | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

@@ -153,9 +153,9 @@ occluded_start=$(awk '$1 == "occluded_start:" {print $2}' "$OUT/sim_model_info.t
     CONFIG="$BCFG" bash scripts/occlusion_validation.sh "$OUT/occlusion_validation" "motron_sim_bandai=$SIM_CKPT"
     echo
     echo "Per horizon, with the identity input (\`python3 scripts/occlusion_horizons.py DIR motron_sim_bandai\`):"
-    echo "the occluded joints' W-Mean error against zero velocity's, and the ratios of occluded to visible"
-    echo "joints of the W-Mean error and of the predicted rotation std. A spread calibrated for both groups"
-    echo "has a std ratio close to the error ratio."
+    echo "the occluded joints' W-Mean error against zero velocity's (with a 95 % bootstrap interval over"
+    echo "the clips), and the ratios of occluded to visible joints of the W-Mean error and of the predicted"
+    echo "rotation std. A spread calibrated for both groups has a std ratio close to the error ratio."
     echo
     python3 scripts/occlusion_horizons.py "$OUT/occlusion_validation" motron_sim_bandai
     echo

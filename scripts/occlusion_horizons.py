@@ -59,6 +59,10 @@ def main():
         sys.exit(__doc__)
     root, label = sys.argv[1], sys.argv[2]
     rates = sys.argv[3:] or ["0.2", "0.4"]
+    for rate in rates:  # every input first, so that a missing one prints no partial table
+        path = os.path.join(root, f"{label}_r{rate}_identity", "metrics.csv")
+        if not os.path.exists(path):
+            sys.exit(f"occlusion_horizons.py: {path} is missing (run occlusion_validation.sh)")
     head = "| rate | quantity | " + " | ".join(f"{h} ms" for h in HORIZONS) + " |"
     print(head)
     print("|" + "---|" * (len(HORIZONS) + 2))

@@ -514,6 +514,45 @@ TEST(CliEvaluate, OcclusionValidationScriptTabulatesEveryCase) {
   EXPECT_EQ(usage.status, 2) << usage.out;
 }
 
+// scripts/occlusion_horizons.py on hand-made metrics: the difference to zero velocity, its
+// bootstrap interval (two clips with the same difference: a point interval), the two ratios, and
+// a clear refusal of a missing rate.
+TEST(CliEvaluate, OcclusionHorizonsTabulatesDifferencesAndRatios) {
+  MOTRON_REQUIRE(run_shell("python3 -c pass").status == 0, "python3");
+  const std::string dir = scratch_dir("cli_occlusion_horizons");
+  std::filesystem::create_directories(dir + "/m_r0.2_identity");
+  std::ofstream csv(dir + "/m_r0.2_identity/metrics.csv");
+  csv << "method,action,horizon_ms,metric,value,windows\n";
+  for (int h : {40, 80, 160, 320, 400, 560, 720, 1000}) {
+    const std::string hs = std::to_string(h);
+    for (const char* clip : {"average", "c1", "c2"}) {
+      csv << "wmean," << clip << "," << hs << ",angle_error_rad_occluded,0.2," << 3 << "\n";
+      csv << "wmean," << clip << "," << hs << ",angle_error_rad_visible,0.05,3\n";
+      csv << "zero_velocity," << clip << "," << hs << ",angle_error_rad_occluded,0.25,3\n";
+      csv << "motron," << clip << "," << hs << ",rotation_std_rad_occluded,0.09,3\n";
+      csv << "motron," << clip << "," << hs << ",rotation_std_rad_visible,0.03,3\n";
+    }
+  }
+  csv.close();
+  const std::string script = source_path("scripts/occlusion_horizons.py");
+  const CliRun r = run_shell("python3 " + script + " " + dir + " m 0.2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| 0.2 | Motron minus zero velocity (rad) | -0.050 | -0.050 |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| 0.2 | its 95 % interval over clips | [-0.050, -0.050] |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| 0.2 | error ratio, occluded / visible | 4.00 |"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| 0.2 | std ratio, occluded / visible | 3.00 |"), std::string::npos)
+      << r.out;
+  const CliRun missing = run_shell("python3 " + script + " " + dir + " m 0.4");
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.out.find("m_r0.4_identity"), std::string::npos) << missing.out;
+  EXPECT_EQ(missing.out.find("| rate |"), std::string::npos) << missing.out;  // no partial table
+}
+
 // scripts/occluded_input_table.py: run means per (rate, forecaster), "-" where a metric is absent,
 // and a clear refusal of a results.csv from another study.
 TEST(CliEvaluate, OccludedInputTableAveragesRuns) {

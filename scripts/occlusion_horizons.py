@@ -11,47 +11,78 @@ interval from a bootstrap over the clips (2,000 resamples, seed 1, windows as we
 
   python3 scripts/occlusion_horizons.py DIR LABEL [RATE ...]   (rates default: 0.2 0.4)
 """
-import csv
 import os
 import random
 import sys
 
+from make_results import load  # the metrics.csv reader of results.sh's tables
+
 HORIZONS = [40, 80, 160, 320, 400, 560, 720, 1000]
 
 
-def averages(path):
-    out = {}
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            if r["action"] == "average":
-                out[(r["method"], r["metric"], int(r["horizon_ms"]))] = float(r["value"])
-    return out
+def fail(msg):
+    sys.exit(f"occlusion_horizons.py: {msg}")
 
 
-def per_clip(path, method, metric):
-    """(clip, horizon) -> (value, windows) of one method's metric, every clip but the average."""
-    out = {}
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            if r["action"] != "average" and r["method"] == method and r["metric"] == metric:
-                out[(r["action"], int(r["horizon_ms"]))] = (float(r["value"]), int(r["windows"]))
-    return out
-
-
-def difference_interval(path, h, resamples=2000):
+def difference_interval(rows, h, resamples=2000):
     """95 % bootstrap interval over clips of Motron's minus zero velocity's occluded error."""
-    m = per_clip(path, "wmean", "angle_error_rad_occluded")
-    z = per_clip(path, "zero_velocity", "angle_error_rad_occluded")
-    rows = [(m[k][0] - z[k][0], m[k][1]) for k in sorted(m) if k[1] == h and k in z]
-    if not rows:
+    diffs = []
+    for (method, clip, hh, metric), (value, windows) in sorted(rows.items()):
+        if method != "wmean" or clip == "average" or hh != h or metric != "angle_error_rad_occluded":
+            continue
+        zv = rows.get(("zero_velocity", clip, h, metric))
+        if zv is not None:
+            diffs.append((value - zv[0], windows))
+    if not diffs:
         return None
     rng = random.Random(1)
     stats = []
     for _ in range(resamples):
-        pick = [rows[rng.randrange(len(rows))] for _ in rows]
+        pick = [diffs[rng.randrange(len(diffs))] for _ in diffs]
         stats.append(sum(d * w for d, w in pick) / sum(w for _, w in pick))
     stats.sort()
     return stats[int(0.025 * resamples)], stats[int(0.975 * resamples) - 1]
+
+
+def rate_lines(rate, d):
+    """The table's lines of one rate, from the evaluate output folder d (read once)."""
+    try:
+        rows = load(d)
+    except (OSError, KeyError, ValueError) as e:
+        fail(f"{d}/metrics.csv: not an evaluate metrics.csv ({e})")
+
+    def avg(method, metric, h):
+        v = rows.get((method, "average", h, metric))
+        if v is None:
+            fail(f"{d}/metrics.csv has no {method} {metric} at {h} ms")
+        return v[0]
+
+    def occ(method, h):
+        return avg(method, "angle_error_rad_occluded", h)
+
+    quantities = [
+        ("occluded error, Motron (rad)", lambda h: occ("wmean", h), "%.3f"),
+        ("occluded error, zero velocity (rad)", lambda h: occ("zero_velocity", h), "%.3f"),
+        ("Motron minus zero velocity (rad)",
+         lambda h: occ("wmean", h) - occ("zero_velocity", h), "%+.3f"),
+        ("its 95 % interval over clips", lambda h: difference_interval(rows, h), None),
+        ("error ratio, occluded / visible",
+         lambda h: occ("wmean", h) / avg("wmean", "angle_error_rad_visible", h), "%.2f"),
+        ("std ratio, occluded / visible",
+         lambda h: avg("motron", "rotation_std_rad_occluded", h)
+         / avg("motron", "rotation_std_rad_visible", h), "%.2f"),
+    ]
+    lines = []
+    for name, f, fmt in quantities:
+        cells = []
+        for h in HORIZONS:
+            v = f(h)
+            if fmt is None:
+                cells.append("-" if v is None else "[%+.3f, %+.3f]" % v)
+            else:
+                cells.append(fmt % v)
+        lines.append(f"| {rate} | {name} | " + " | ".join(cells) + " |")
+    return lines
 
 
 def main():
@@ -59,47 +90,16 @@ def main():
         sys.exit(__doc__)
     root, label = sys.argv[1], sys.argv[2]
     rates = sys.argv[3:] or ["0.2", "0.4"]
-    for rate in rates:  # every input first, so that a missing one prints no partial table
-        path = os.path.join(root, f"{label}_r{rate}_identity", "metrics.csv")
-        if not os.path.exists(path):
-            sys.exit(f"occlusion_horizons.py: {path} is missing (run occlusion_validation.sh)")
-    head = "| rate | quantity | " + " | ".join(f"{h} ms" for h in HORIZONS) + " |"
-    print(head)
-    print("|" + "---|" * (len(HORIZONS) + 2))
+    # Every line before the first is printed, so that bad input prints no partial table.
+    body = []
     for rate in rates:
-        path = os.path.join(root, f"{label}_r{rate}_identity", "metrics.csv")
-        if not os.path.exists(path):
-            sys.exit(f"occlusion_horizons.py: {path} is missing (run occlusion_validation.sh)")
-        a = averages(path)
-
-        def get(method, metric, h):
-            key = (method, metric, h)
-            if key not in a:
-                sys.exit(f"occlusion_horizons.py: {path} has no {method} {metric} at {h} ms")
-            return a[key]
-
-        rows = [
-            ("occluded error, Motron (rad)", lambda h: get("wmean", "angle_error_rad_occluded", h), "%.3f"),
-            ("occluded error, zero velocity (rad)",
-             lambda h: get("zero_velocity", "angle_error_rad_occluded", h), "%.3f"),
-            ("Motron minus zero velocity (rad)",
-             lambda h: get("wmean", "angle_error_rad_occluded", h)
-             - get("zero_velocity", "angle_error_rad_occluded", h), "%+.3f"),
-            ("error ratio, occluded / visible",
-             lambda h: get("wmean", "angle_error_rad_occluded", h)
-             / get("wmean", "angle_error_rad_visible", h), "%.2f"),
-            ("std ratio, occluded / visible",
-             lambda h: get("motron", "rotation_std_rad_occluded", h)
-             / get("motron", "rotation_std_rad_visible", h), "%.2f"),
-        ]
-        for name, f, fmt in rows:
-            print(f"| {rate} | {name} | " + " | ".join(fmt % f(h) for h in HORIZONS) + " |")
-            if name.startswith("Motron minus"):
-                cells = []
-                for h in HORIZONS:
-                    ci = difference_interval(path, h)
-                    cells.append("-" if ci is None else "[%+.3f, %+.3f]" % ci)
-                print(f"| {rate} | its 95 % interval over clips | " + " | ".join(cells) + " |")
+        d = os.path.join(root, f"{label}_r{rate}_identity")
+        if not os.path.exists(os.path.join(d, "metrics.csv")):
+            fail(f"{d}/metrics.csv is missing (run occlusion_validation.sh)")
+        body += rate_lines(rate, d)
+    print("| rate | quantity | " + " | ".join(f"{h} ms" for h in HORIZONS) + " |")
+    print("|" + "---|" * (len(HORIZONS) + 2))
+    print("\n".join(body))
 
 
 if __name__ == "__main__":

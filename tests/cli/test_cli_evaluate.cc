@@ -551,6 +551,17 @@ TEST(CliEvaluate, OcclusionHorizonsTabulatesDifferencesAndRatios) {
   EXPECT_NE(missing.status, 0);
   EXPECT_NE(missing.out.find("m_r0.4_identity"), std::string::npos) << missing.out;
   EXPECT_EQ(missing.out.find("| rate |"), std::string::npos) << missing.out;  // no partial table
+  // A metric missing from the last rate: an error naming it, and still no partial table.
+  std::filesystem::create_directories(dir + "/m_r0.4_identity");
+  std::ofstream(dir + "/m_r0.4_identity/metrics.csv")
+      << "method,action,horizon_ms,metric,value,windows\n"
+         "wmean,average,40,angle_error_rad_occluded,0.2,3\n";
+  const CliRun partial = run_shell("python3 " + script + " " + dir + " m 0.2 0.4");
+  EXPECT_NE(partial.status, 0);
+  EXPECT_NE(partial.out.find("has no wmean angle_error_rad_occluded at 80 ms"),
+            std::string::npos)
+      << partial.out;
+  EXPECT_EQ(partial.out.find("| rate |"), std::string::npos) << partial.out;
 }
 
 // scripts/occluded_input_table.py: run means per (rate, forecaster), "-" where a metric is absent,

@@ -148,7 +148,9 @@ TEST(CommittedExamples, EveryScenarioAndStudyRunPassesTheCheck) {
                                    std::to_string(s.occlusion.size());
         const bool new_placement = placements.insert(placement).second;
         const bool new_config = configs.insert(config).second;
-        if (new_placement || new_config) EXPECT_NO_THROW(check_scenario(s)) << p << " " << r.id;
+        if (new_placement || new_config) {
+          EXPECT_NO_THROW(check_scenario(s)) << p << " " << r.id;
+        }
       }
       EXPECT_FALSE(study.runs.empty()) << p;
       ++studies;

@@ -575,8 +575,8 @@ struct Headline {
   std::string family, occlusion, forecaster, safety;
   std::string level, cell;  // in words (RunInfo)
   int n = 0;
-  double success = 0, robot_caused = 0, human_caused = 0;  // shares of the n runs
-  Cell success_ci, robot_caused_ci, human_caused_ci;       // the same with Wilson intervals
+  double success_runs = 0, robot_caused_runs = 0, human_caused_runs = 0;  // counts of runs
+  Cell success, robot_caused, human_caused;  // their shares with Wilson intervals
   Cell time, below, false_stop, missed_stop, brier;
   Cell cycles_per_min;  // tasks with cycles (workcell) only: n = 0 otherwise
   Cell corridor;        // seconds the robot stood in the walker's corridor
@@ -627,10 +627,10 @@ void add_headline_run(const std::map<std::string, double>& m, const RiskBins* bi
   };
   ++h->n;
   const bool ok = get("task_success") > 0.5;
-  h->success += ok;
+  h->success_runs += ok;
   if (ok) v->times.push_back(get("task_time_s"));
-  h->robot_caused += get("robot_caused_contacts") > 0;
-  h->human_caused += get("human_caused_contacts") > 0;
+  h->robot_caused_runs += get("robot_caused_contacts") > 0;
+  h->human_caused_runs += get("human_caused_contacts") > 0;
   keep("time_below_separation_s", &v->belows);
   keep("false_stop_s", &v->falses);
   keep("missed_stop_s", &v->misses);
@@ -648,12 +648,9 @@ void add_headline_run(const std::map<std::string, double>& m, const RiskBins* bi
 
 // The cell's counts as shares of its runs, its values as means with intervals.
 void finish_headline(const HeadlineValues& v, Headline* h) {
-  h->success_ci = wilson_interval(h->success, h->n);
-  h->robot_caused_ci = wilson_interval(h->robot_caused, h->n);
-  h->human_caused_ci = wilson_interval(h->human_caused, h->n);
-  h->success /= h->n;
-  h->robot_caused /= h->n;
-  h->human_caused /= h->n;
+  h->success = wilson_interval(h->success_runs, h->n);
+  h->robot_caused = wilson_interval(h->robot_caused_runs, h->n);
+  h->human_caused = wilson_interval(h->human_caused_runs, h->n);
   h->time = summarize(v.times);
   h->below = summarize(v.belows);
   h->false_stop = summarize(v.falses);
@@ -725,12 +722,11 @@ std::string headline_html(const std::vector<Headline>& hs) {
     << (cycles ? "<th>cycles per minute</th>" : "") << "</tr>\n";
   for (const Headline& h : hs)
     t << "<tr><td>" << html_escape(h.level) << "</td><td>" << html_escape(h.cell) << "</td><td>"
-      << h.n << "</td><td>" << interval_text(h.success_ci) << "</td><td>" << interval_text(h.time)
-      << "</td><td>" << interval_text(h.robot_caused_ci) << "</td><td>"
-      << interval_text(h.human_caused_ci)
-      << "</td><td>" << interval_text(h.below) << "</td><td>" << interval_text(h.false_stop)
-      << "</td><td>" << interval_text(h.missed_stop) << "</td><td>" << interval_text(h.brier)
-      << "</td><td>" << interval_text(h.corridor)
+      << h.n << "</td><td>" << interval_text(h.success) << "</td><td>" << interval_text(h.time)
+      << "</td><td>" << interval_text(h.robot_caused) << "</td><td>"
+      << interval_text(h.human_caused) << "</td><td>" << interval_text(h.below) << "</td><td>"
+      << interval_text(h.false_stop) << "</td><td>" << interval_text(h.missed_stop) << "</td><td>"
+      << interval_text(h.brier) << "</td><td>" << interval_text(h.corridor)
       << (cycles ? "</td><td>" + interval_text(h.cycles_per_min) : std::string()) << "</td></tr>\n";
   t << "</table>\n";
   // Reliability of the predicted risk, forecast-rule cells only.
@@ -768,9 +764,9 @@ std::string headline_csv(const std::vector<Headline>& hs) {
        "missed_stop_s,risk_brier,corridor_blocking_s\n";
   for (const Headline& h : hs)
     t << (families ? h.family + "," : "") << h.occlusion << ',' << h.forecaster << ',' << h.safety
-      << ',' << h.n << ',' << number_text(h.success) << ',' << number_text(h.time.mean) << ','
+      << ',' << h.n << ',' << number_text(h.success.mean) << ',' << number_text(h.time.mean) << ','
       << number_text(h.time.lo) << ',' << number_text(h.time.hi) << ','
-      << number_text(h.robot_caused) << ',' << number_text(h.human_caused) << ','
+      << number_text(h.robot_caused.mean) << ',' << number_text(h.human_caused.mean) << ','
       << number_text(h.below.mean) << ',' << number_text(h.below.lo) << ','
       << number_text(h.below.hi) << ',' << number_text(h.false_stop.mean) << ','
       << number_text(h.missed_stop.mean) << ',' << number_text(h.brier.mean) << ','
@@ -788,23 +784,22 @@ std::string headline_table_text(const std::string& dir) {
   char line[400];
   // Shares of runs with Wilson intervals, means with t-intervals, as on the page; columns are
   // separated by at least two spaces (a cell has single spaces only).
-  std::snprintf(line, sizeof line, "%-30s  %-35s  %5s  %-18s  %-22s  %-18s  %-18s  %-22s  %7s  %7s  %s\n",
-                "family, occlusion", "forecaster or safety rule", "runs", "success",
-                "task time (s)", "robot-caused", "human-caused", "below separation (s)", "false",
-                "missed", cycles ? "cycles" : "");
+  const char* header = "%-30s  %-35s  %5s  %-18s  %-22s  %-18s  %-18s  %-22s  %7s  %7s  %s\n";
+  std::snprintf(line, sizeof line, header, "family, occlusion", "forecaster or safety rule", "runs",
+                "success", "task time (s)", "robot-caused", "human-caused", "below separation (s)",
+                "false", "missed", cycles ? "cycles" : "");
   t << line;
-  std::snprintf(line, sizeof line, "%-30s  %-35s  %5s  %-18s  %-22s  %-18s  %-18s  %-22s  %7s  %7s  %s\n",
-                "", "", "", "", "", "contact", "contact", "", "stops", "stops",
-                cycles ? "per min" : "");
+  std::snprintf(line, sizeof line, header, "", "", "", "", "", "contact", "contact", "", "stops",
+                "stops", cycles ? "per min" : "");
   t << line;
   for (const Headline& h : hs) {
     const std::string cpm =
         cycles && h.cycles_per_min.n ? interval_text(h.cycles_per_min) : std::string();
     std::snprintf(line, sizeof line,
                   "%-30s  %-35s  %5d  %-18s  %-22s  %-18s  %-18s  %-22s  %7.2f  %7.2f  %s\n",
-                  h.level.c_str(), h.cell.c_str(), h.n, interval_text(h.success_ci).c_str(),
-                  interval_text(h.time).c_str(), interval_text(h.robot_caused_ci).c_str(),
-                  interval_text(h.human_caused_ci).c_str(), interval_text(h.below).c_str(),
+                  h.level.c_str(), h.cell.c_str(), h.n, interval_text(h.success).c_str(),
+                  interval_text(h.time).c_str(), interval_text(h.robot_caused).c_str(),
+                  interval_text(h.human_caused).c_str(), interval_text(h.below).c_str(),
                   h.false_stop.n ? h.false_stop.mean : 0.0,
                   h.missed_stop.n ? h.missed_stop.mean : 0.0, cpm.c_str());
     t << line;
